@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+project(inflate VERSION 0.1 LANGUAGES C CXX)
+
+# Research code: verification is built and run in Release unless asked otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# ---- dependencies (Debian 12 packages; README says why each is here) ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(SUNDIALS REQUIRED)
+find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
+find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# gmsh ships no CMake config on Debian.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+add_library(gmsh_api INTERFACE)
+target_include_directories(gmsh_api SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(gmsh_api INTERFACE ${GMSH_LIBRARY})
+
+# Debian's python3-matplotlib/meshio/ezdxf live in the system interpreter, not in a pyenv.
+find_program(INFLATE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT INFLATE_PYTHON)
+  set(INFLATE_PYTHON ${Python3_EXECUTABLE})
+endif()
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+enable_testing()
+
+add_subdirectory(geometry)
+add_subdirectory(springmass)
+add_subdirectory(apps)
+add_subdirectory(verification)
+add_subdirectory(tests)
+add_subdirectory(bench)

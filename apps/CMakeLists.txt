@@ -1,0 +1,7 @@
+# The command-line program `inflate` and the scene driver it shares with verification/.
+add_library(inflate_driver STATIC scene.cpp run_driver.cpp)
+target_include_directories(inflate_driver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(inflate_driver PUBLIC springmass geometry nlohmann_json::nlohmann_json)
+
+add_executable(inflate main.cpp)
+target_link_libraries(inflate PRIVATE inflate_driver verification CLI11::CLI11)

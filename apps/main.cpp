@@ -1,0 +1,101 @@
+// inflate: the command-line program (design.md "The program").
+// Exit codes: 0 success, 1 a run that failed (diverged, criterion missed), 2 bad input.
+
+#include "apps/run_driver.hpp"
+#include "apps/scene.hpp"
+#include "verification/case.hpp"
+#include "verification/exact/hencky.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+// For a clamped, pressurised disc the exact Hencky deflection goes beside the computed one.
+void annotate_hencky(nlohmann::json& summary, const inflate_app::PreparedRun& run, const springmass::Simulation& sim) {
+  const auto& sc = run.scene;
+  bool rim_fixed = false;
+  for (const auto& f : sc.fixed) rim_fixed = rim_fixed || (f.group == "rim" && f.components[2]);
+  if (sc.mesh.shape != "disc" || !rim_fixed || sc.pressure.gauge == 0) return;
+  const auto& m = sc.membrane.material;
+  const auto exact = verification::solve_hencky(m.poisson_ratio);
+  const double w = exact.centre_deflection(sc.mesh.radius, sc.pressure.gauge, m.youngs_modulus, m.thickness);
+  const double got = summary.value("displacement_centre_z", 0.0);
+  summary["hencky_centre_deflection"] = w;
+  summary["hencky_coefficient"] = exact.coefficient;
+  summary["centre_deflection_relative_error"] = std::abs(got - w) / w;
+  std::cerr << "[inflate run] centre deflection " << got << " m; Hencky's exact solution " << w
+            << " m (relative error " << std::abs(got - w) / w << ")\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"inflate: deployment simulation of inflatable membrane structures (spring-mass method)"};
+  app.require_subcommand(1);
+
+  std::string scene_path, out_dir, solver = "springmass";
+  bool quiet = false;
+  auto* run = app.add_subcommand("run", "run a scene (a deployment) and write series.pvd, history.csv, summary.json");
+  run->add_option("scene", scene_path, "scene file (JSON)")->required();
+  run->add_option("-o,--output", out_dir, "output directory")->required();
+  run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
+  run->add_flag("--quiet", quiet, "no progress on stderr");
+
+  std::vector<std::string> cases;
+  std::string verify_dir = "verification_results";
+  bool full = false, list = false;
+  auto* verify = app.add_subcommand("verify", "run verification cases, write result.json per case and report.md");
+  verify->add_option("cases", cases, "case ids (all if none)");
+  verify->add_option("-o,--output", verify_dir, "output directory");
+  verify->add_flag("--full", full, "full resolution (not CI resolution)");
+  verify->add_flag("--list", list, "list the cases and exit");
+  verify->add_flag("--quiet", quiet, "no progress on stderr");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*run) {
+      const inflate_app::Scene scene = inflate_app::load_scene(scene_path);
+      if (solver == "fem") {
+        std::cerr << "inflate run: --solver fem: the finite-element reference is not built yet (issue #6)\n";
+        return 2;
+      }
+      const inflate_app::PreparedRun prepared = inflate_app::prepare_run(scene);  // validates before DIR exists
+      inflate_app::RunOptions opt;
+      opt.quiet = quiet;
+      opt.annotate = annotate_hencky;
+      const auto result = inflate_app::run_springmass(prepared, out_dir, opt);
+      if (!result.complete) {
+        std::cerr << "inflate run: " << result.summary.value("message", std::string("run failed"))
+                  << "; outputs so far kept in " << out_dir << " (summary.json: complete = false)\n";
+        return 1;
+      }
+      return 0;
+    }
+    if (*verify) {
+      if (list) {
+        for (const auto& c : verification::all_cases()) std::cout << c.id << "\t" << c.summary << "\n";
+        return 0;
+      }
+      return verification::run_cases(cases, verify_dir, full, quiet);
+    }
+  } catch (const inflate_app::SceneError& e) {
+    std::cerr << "inflate: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "inflate: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "inflate: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

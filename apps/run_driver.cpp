@@ -1,0 +1,282 @@
+#include "apps/run_driver.hpp"
+
+#include "geometry/shapes.hpp"
+#include "geometry/vtu_writer.hpp"
+#include "springmass/pressure.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+namespace inflate_app {
+
+namespace fs = std::filesystem;
+
+geometry::Mesh build_mesh(const MeshSpec& spec) {
+  try {
+    if (spec.shape == "disc") return geometry::make_disc(spec.radius, spec.edge_length);
+    if (spec.shape == "capped_cylinder")
+      return geometry::make_capped_cylinder(spec.radius, spec.length, spec.edge_length);
+    if (spec.shape == "sphere") return geometry::make_sphere(spec.radius, spec.edge_length);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError("", "mesh", e.what());
+  }
+  throw SceneError("", "mesh.shape", "unknown shape \"" + spec.shape + "\"");
+}
+
+PreparedRun prepare_run(const Scene& scene) {
+  PreparedRun run;
+  run.scene = scene;
+  try {
+    run.mesh = build_mesh(scene.mesh);
+  } catch (const SceneError& e) {
+    throw SceneError(scene.file, "mesh", std::string(e.what()).substr(2));
+  }
+  for (const FixedSpec& f : scene.fixed)
+    if (!run.mesh.node_groups.count(f.group)) {
+      std::string names;
+      for (const auto& [n, g] : run.mesh.node_groups) names += (names.empty() ? "" : ", ") + n;
+      throw SceneError(scene.file, "boundary.fixed.group",
+                       "the mesh has no node group \"" + f.group + "\" (it has: " + names + ")");
+    }
+  std::set<int> tris;
+  if (scene.pressure.groups.empty()) {
+    for (int t = 0; t < run.mesh.num_triangles(); ++t) tris.insert(t);
+  } else {
+    for (const std::string& g : scene.pressure.groups) {
+      auto it = run.mesh.element_groups.find(g);
+      if (it == run.mesh.element_groups.end()) {
+        std::string names;
+        for (const auto& [n, e] : run.mesh.element_groups) names += (names.empty() ? "" : ", ") + n;
+        throw SceneError(scene.file, "pressure.groups",
+                         "the mesh has no element group \"" + g + "\" (it has: " + names + ")");
+      }
+      tris.insert(it->second.begin(), it->second.end());
+    }
+  }
+  for (int t : tris) run.pressure_triangles.push_back(run.mesh.triangles[t]);
+  run.dt_bound = springmass::stable_time_step(run.mesh, scene.membrane.material);
+  run.dt = scene.time.dt > 0 ? scene.time.dt : scene.time.dt_safety * run.dt_bound;
+  if (run.dt > run.dt_bound && !scene.time.allow_unstable_dt) {
+    std::ostringstream msg;
+    msg << std::setprecision(4) << run.dt << " s exceeds the stable bound " << run.dt_bound
+        << " s (element eigenvalue bound of this mesh); lower it or set time.allow_unstable_dt to true";
+    throw SceneError(scene.file, "time.dt", msg.str());
+  }
+  if (run.dt > scene.time.end) throw SceneError(scene.file, "time.end", "is shorter than one time step");
+  return run;
+}
+
+namespace {
+
+void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << std::setw(2) << j << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+// Point and cell fields of one state for the .vtu file.
+void write_state(const fs::path& file, const PreparedRun& run, const springmass::Simulation& sim,
+                 const springmass::StepView& v) {
+  const int n = run.mesh.num_nodes();
+  std::vector<geometry::Vec3> pos(n);
+  geometry::VtuField disp{"displacement", 3, {}}, vel{"velocity", 3, {}}, acc{"acceleration", 3, {}};
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      const int d = 3 * i + c;
+      pos[i][c] = v.x[d];
+      disp.values.push_back(v.x[d] - run.mesh.positions[i][c]);
+      vel.values.push_back(v.velocity(d));
+      acc.values.push_back(v.acceleration(d));
+    }
+  }
+  geometry::VtuField strain{"strain", 9, {}}, stress{"stress", 9, {}}, principal{"principal_stress", 2, {}},
+      wrinkle{"wrinkle_state", 1, {}};
+  const springmass::Membrane& mb = sim.membrane();
+  for (int e = 0; e < mb.num_elements(); ++e) {
+    const springmass::ElementState s = mb.element_state(v.x, e);
+    const auto E = springmass::local_to_global(mb.frames()[e], s.strain, true);
+    const auto S = springmass::local_to_global(mb.frames()[e], s.stress, false);
+    strain.values.insert(strain.values.end(), E.begin(), E.end());
+    stress.values.insert(stress.values.end(), S.begin(), S.end());
+    const double m = 0.5 * (s.stress[0] + s.stress[1]);
+    const double r = std::hypot(0.5 * (s.stress[0] - s.stress[1]), s.stress[2]);
+    principal.values.push_back(m + r);
+    principal.values.push_back(m - r);
+    wrinkle.values.push_back(static_cast<double>(s.state));
+  }
+  geometry::write_vtu(file.string(), pos, run.mesh.triangles, {disp, vel, acc},
+                      {strain, stress, principal, wrinkle});
+}
+
+std::string format_seconds(double s) {
+  std::ostringstream o;
+  if (s < 60) o << std::fixed << std::setprecision(1) << s << " s";
+  else o << std::fixed << std::setprecision(1) << s / 60 << " min";
+  return o.str();
+}
+
+}  // namespace
+
+RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, const RunOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const Scene& sc = run.scene;
+  const fs::path dir(dir_name);
+  fs::create_directories(dir / "states");
+
+  RunResult result;
+  result.simulation = std::make_unique<springmass::Simulation>(run.mesh, run.mesh.positions, sc.membrane,
+                                                                run.dt, sc.damping_alpha);
+  springmass::Simulation& sim = *result.simulation;
+  for (const FixedSpec& f : sc.fixed)
+    for (int node : run.mesh.node_groups.at(f.group))
+      for (int c = 0; c < 3; ++c)
+        if (f.components[c]) sim.fix_dof(node, c);
+  springmass::PressureRegion region;
+  region.name = "pressure";
+  region.triangles = run.pressure_triangles;
+  const int reg = sim.add_pressure_region(region);
+
+  // Probes: single-node groups (e.g. the disc's "centre") get displacement columns.
+  std::vector<std::pair<std::string, int>> probes;
+  for (const auto& [name, nodes] : run.mesh.node_groups)
+    if (nodes.size() == 1) probes.emplace_back(name, nodes.front());
+
+  nlohmann::json summary;
+  summary["scene"] = sc.file;
+  summary["name"] = sc.name;
+  summary["solver"] = "springmass";
+  summary["strain_measure"] = springmass::to_string(sc.membrane.strain);
+  summary["wrinkling"] = springmass::to_string(sc.membrane.wrinkling);
+  summary["nodes"] = run.mesh.num_nodes();
+  summary["triangles"] = run.mesh.num_triangles();
+  summary["dt"] = run.dt;
+  summary["dt_stable_bound"] = run.dt_bound;
+  summary["dt_lmin_over_cL"] = springmass::characteristic_time_step(run.mesh, sc.membrane.material);
+  summary["damping_alpha"] = sc.damping_alpha;
+  summary["complete"] = false;
+  summary["status"] = "running";
+  write_json_atomically(dir / "summary.json", summary);
+
+  std::ofstream hist(dir / "history.csv");
+  hist << "time,step,kinetic_energy,strain_energy,external_work,damping_dissipation,energy_balance_error,"
+          "gauge_pressure,volume,residual,max_displacement";
+  for (const auto& p : probes) hist << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
+  hist << "\n" << std::setprecision(10);
+
+  geometry::PvdSeries pvd((dir / "series.pvd").string());
+  const long n_steps = static_cast<long>(std::ceil(sc.time.end / run.dt - 1e-9));
+  const long output_every = std::max(1L, std::lround(sc.output.interval / run.dt));
+  const long history_every = std::max(1L, std::lround(sc.output.history_interval / run.dt));
+  int state_index = 0;
+  std::string status = "finished", message;
+  double residual = std::nan("");
+  const auto wall0 = clock::now();
+  auto last_progress = wall0;
+
+  std::function<void(const springmass::StepView&)> observer = [&](const springmass::StepView& v) {
+    const bool final_step = v.step == n_steps;
+    const auto& eb = sim.energy();
+    residual = sim.relative_residual();
+    double umax = 0;
+    for (int i = 0; i < run.mesh.num_nodes(); ++i)
+      umax = std::max(umax, (geometry::Vec3(v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]) - run.mesh.positions[i]).norm());
+    if (v.step % history_every == 0 || final_step) {
+      hist << v.time << "," << v.step << "," << eb.kinetic << "," << eb.strain << "," << eb.external_work << ","
+           << eb.damping_dissipation << "," << eb.balance_error() << "," << sim.pressure_region(reg).gauge_pressure
+           << "," << springmass::enclosed_volume(run.pressure_triangles, v.x) << "," << residual << "," << umax;
+      for (const auto& p : probes)
+        for (int c = 0; c < 3; ++c) hist << "," << v.x[3 * p.second + c] - run.mesh.positions[p.second][c];
+      hist << "\n";
+      hist.flush();
+    }
+    const bool diverged = sim.non_finite() || !std::isfinite(eb.strain) ||
+                          eb.relative_balance_error() > sc.energy_error_limit;
+    if (sc.output.vtu && (v.step % output_every == 0 || final_step || diverged) && std::isfinite(eb.kinetic)) {
+      char name[64];
+      std::snprintf(name, sizeof name, "states/state_%04d.vtu", state_index++);
+      write_state(dir / name, run, sim, v);
+      pvd.add(v.time, name);
+      pvd.write();
+    }
+    if (diverged) {
+      status = "diverged";
+      std::ostringstream m;
+      m << "diverged at t = " << v.time << " s (step " << v.step << "): "
+        << (sim.non_finite() ? "non-finite state" : "energy balance error ")
+        << (sim.non_finite() ? "" : std::to_string(eb.relative_balance_error()))
+        << "; dt = " << run.dt << " s, stable bound " << run.dt_bound << " s";
+      message = m.str();
+    } else if (sc.time.steady_residual > 0 && residual < sc.time.steady_residual && v.step > 0) {
+      status = "steady";
+    }
+  };
+
+  for (long s = 0; s <= n_steps; ++s) {
+    const double t = sim.time();
+    const double ramp = sc.pressure.ramp_time > 0 ? std::min(1.0, t / sc.pressure.ramp_time) : 1.0;
+    sim.set_gauge_pressure(reg, sc.pressure.gauge * ramp);
+    const bool observe = s % history_every == 0 || s % output_every == 0 || s == n_steps ||
+                         (s % 64 == 0 && sc.time.steady_residual > 0);
+    sim.step(observe ? &observer : nullptr);
+    if (!observe && sim.non_finite()) {  // catch a blow-up between samples
+      sim.step(&observer);
+    }
+    if (status != "finished") break;
+    if (!options.quiet) {
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() > 1.0) {
+        last_progress = now;
+        const double el = std::chrono::duration<double>(now - wall0).count();
+        const double frac = double(s + 1) / double(n_steps + 1);
+        std::cerr << "[inflate run] t = " << std::setprecision(4) << sim.time() << " / " << sc.time.end
+                  << " s, step " << s + 1 << " / " << n_steps + 1 << " (" << std::fixed << std::setprecision(1)
+                  << 100 * frac << " %), ETA " << format_seconds(el * (1 - frac) / frac) << std::defaultfloat
+                  << "\n";
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(clock::now() - wall0).count();
+
+  const auto& eb = sim.energy();
+  result.complete = status != "diverged";
+  result.status = status;
+  summary["complete"] = result.complete;
+  summary["status"] = status;
+  if (!message.empty()) summary["message"] = message;
+  summary["steps"] = sim.steps_taken();
+  summary["time_reached"] = sim.time() - run.dt;  // time of the last observed state
+  summary["wall_time_s"] = wall;
+  summary["states_written"] = state_index;
+  summary["kinetic_energy"] = eb.kinetic;
+  summary["strain_energy"] = eb.strain;
+  summary["external_work"] = eb.external_work;
+  summary["damping_dissipation"] = eb.damping_dissipation;
+  summary["energy_balance_error_rel"] = eb.relative_balance_error();
+  summary["residual_rel"] = residual;
+  summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, sim.positions().data());
+  for (const auto& p : probes)
+    for (int c = 0; c < 3; ++c)
+      summary["displacement_" + p.first + "_" + std::string(1, char('x' + c))] =
+          sim.positions()[3 * p.second + c] - run.mesh.positions[p.second][c];
+  if (options.annotate && result.complete) options.annotate(summary, run, sim);
+  write_json_atomically(dir / "summary.json", summary);
+  result.summary = summary;
+  if (!options.quiet) {
+    std::cerr << "[inflate run] " << status << " after " << sim.steps_taken() << " steps in "
+              << format_seconds(wall) << (message.empty() ? "" : ": " + message) << "\n";
+  }
+  return result;
+}
+
+}  // namespace inflate_app

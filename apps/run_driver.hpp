@@ -1,0 +1,45 @@
+#pragma once
+// Runs a scene with the spring-mass solver and writes the outputs of `inflate run`:
+// DIR/series.pvd + DIR/states/*.vtu, DIR/history.csv, DIR/summary.json.
+
+#include "apps/scene.hpp"
+#include "geometry/mesh.hpp"
+#include "springmass/simulation.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace inflate_app {
+
+// A scene checked against its mesh: everything that can be wrong with the input is found here,
+// before any output directory exists.
+struct PreparedRun {
+  Scene scene;
+  geometry::Mesh mesh;
+  double dt = 0;            // step used [s]
+  double dt_bound = 0;      // stable bound l_min / c_L [s]
+  std::vector<std::array<int, 3>> pressure_triangles;
+};
+
+geometry::Mesh build_mesh(const MeshSpec& spec);  // throws SceneError for impossible meshes
+PreparedRun prepare_run(const Scene& scene);     // throws SceneError
+
+struct RunOptions {
+  bool quiet = false;
+  // Adds keys to summary.json at the end of the run (e.g. an exact solution to compare with).
+  std::function<void(nlohmann::json& summary, const PreparedRun&, const springmass::Simulation&)> annotate;
+};
+
+struct RunResult {
+  bool complete = false;
+  std::string status;  // "finished", "steady", "diverged"
+  nlohmann::json summary;
+  std::unique_ptr<springmass::Simulation> simulation;  // the final state
+};
+
+RunResult run_springmass(const PreparedRun& run, const std::string& dir, const RunOptions& options = {});
+
+}  // namespace inflate_app

@@ -1,0 +1,230 @@
+#include "geometry/mesh.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace geometry {
+
+namespace {
+
+using Edge = std::array<int, 2>;
+
+std::uint64_t edge_key(int a, int b) {  // undirected
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+void check_triangle(const Mesh& mesh, int t) {
+  if (t < 0 || t >= mesh.num_triangles())
+    throw std::invalid_argument("triangle index " + std::to_string(t) + " out of range [0, " +
+                                std::to_string(mesh.num_triangles()) + ")");
+  for (int v : mesh.triangles[t])
+    if (v < 0 || v >= mesh.num_nodes())
+      throw std::invalid_argument("triangle " + std::to_string(t) + " refers to node " +
+                                  std::to_string(v) + " of " + std::to_string(mesh.num_nodes()));
+}
+
+// Does triangle tri contain the directed edge a -> b?
+bool has_directed_edge(const std::array<int, 3>& tri, int a, int b) {
+  for (int k = 0; k < 3; ++k)
+    if (tri[k] == a && tri[(k + 1) % 3] == b) return true;
+  return false;
+}
+
+}  // namespace
+
+double triangle_area(const Mesh& mesh, int t) {
+  check_triangle(mesh, t);
+  const auto& tri = mesh.triangles[t];
+  const Vec3& x0 = mesh.positions[tri[0]];
+  return 0.5 * (mesh.positions[tri[1]] - x0).cross(mesh.positions[tri[2]] - x0).norm();
+}
+
+double total_area(const Mesh& mesh) {
+  double a = 0.0;
+  for (int t = 0; t < mesh.num_triangles(); ++t) a += triangle_area(mesh, t);
+  return a;
+}
+
+double enclosed_volume(const Mesh& mesh) {
+  double v = 0.0;
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    check_triangle(mesh, t);
+    const auto& tri = mesh.triangles[t];
+    v += mesh.positions[tri[0]].dot(mesh.positions[tri[1]].cross(mesh.positions[tri[2]]));
+  }
+  return v / 6.0;
+}
+
+std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh) {
+  std::vector<Edge> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    check_triangle(mesh, t);
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      int a = tri[k], b = tri[(k + 1) % 3];
+      if (a > b) std::swap(a, b);
+      edges.push_back({a, b});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+double min_edge_length(const Mesh& mesh) {
+  double m = std::numeric_limits<double>::infinity();
+  for (const auto& e : unique_edges(mesh))
+    m = std::min(m, (mesh.positions[e[1]] - mesh.positions[e[0]]).norm());
+  return m;
+}
+
+double mean_edge_length(const Mesh& mesh) {
+  const auto edges = unique_edges(mesh);
+  if (edges.empty()) return 0.0;
+  double s = 0.0;
+  for (const auto& e : edges) s += (mesh.positions[e[1]] - mesh.positions[e[0]]).norm();
+  return s / static_cast<double>(edges.size());
+}
+
+const std::vector<int>& node_group(const Mesh& mesh, const std::string& name) {
+  auto it = mesh.node_groups.find(name);
+  if (it == mesh.node_groups.end()) {
+    std::string have;
+    for (const auto& [n, g] : mesh.node_groups) have += (have.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("mesh has no node group \"" + name + "\" (node groups: " +
+                                (have.empty() ? std::string("none") : have) + ")");
+  }
+  return it->second;
+}
+
+std::vector<std::array<int, 2>> boundary_edges(const Mesh& mesh) {
+  std::unordered_map<std::uint64_t, std::pair<int, Edge>> count;  // key -> (uses, directed edge)
+  count.reserve(3 * mesh.triangles.size());
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    check_triangle(mesh, t);
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[k], b = tri[(k + 1) % 3];
+      auto& c = count[edge_key(a, b)];
+      ++c.first;
+      c.second = {a, b};
+    }
+  }
+  std::vector<Edge> out;
+  for (const auto& [key, c] : count)
+    if (c.first == 1) out.push_back(c.second);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::array<int, 2>> chain_edges(std::vector<std::array<int, 2>> edges) {
+  std::map<int, int> next, has_incoming;
+  for (const auto& e : edges) {
+    if (!next.emplace(e[0], e[1]).second)
+      throw std::invalid_argument("chain_edges: node " + std::to_string(e[0]) +
+                                  " has more than one outgoing edge");
+    if (++has_incoming[e[1]] > 1)
+      throw std::invalid_argument("chain_edges: node " + std::to_string(e[1]) +
+                                  " has more than one incoming edge");
+  }
+  std::vector<Edge> out;
+  out.reserve(edges.size());
+  std::map<int, bool> used;
+  auto walk = [&](int start) {
+    int a = start;
+    while (true) {
+      auto it = next.find(a);
+      if (it == next.end() || used[a]) break;
+      used[a] = true;
+      out.push_back({a, it->second});
+      a = it->second;
+    }
+  };
+  // open chains first start where nothing comes in, then closed loops at their smallest node
+  for (const auto& [a, b] : next)
+    if (!has_incoming.count(a)) walk(a);
+  for (const auto& [a, b] : next)
+    if (!used[a]) walk(a);
+  return out;
+}
+
+std::vector<int> edge_nodes(const std::vector<std::array<int, 2>>& edges) {
+  std::vector<int> nodes;
+  nodes.reserve(2 * edges.size());
+  for (const auto& e : edges) {
+    nodes.push_back(e[0]);
+    nodes.push_back(e[1]);
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  return nodes;
+}
+
+void orient_outward(Mesh& mesh) {
+  const int nt = mesh.num_triangles();
+  std::unordered_map<std::uint64_t, std::vector<int>> edge_triangles;
+  edge_triangles.reserve(3 * static_cast<std::size_t>(nt));
+  for (int t = 0; t < nt; ++t) {
+    check_triangle(mesh, t);
+    const auto& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      auto& list = edge_triangles[edge_key(tri[k], tri[(k + 1) % 3])];
+      list.push_back(t);
+      if (list.size() > 2)
+        throw std::runtime_error("orient_outward: non-manifold edge (" + std::to_string(tri[k]) +
+                                 ", " + std::to_string(tri[(k + 1) % 3]) +
+                                 ") is shared by more than two triangles");
+    }
+  }
+  auto flip = [&](int t) { std::swap(mesh.triangles[t][1], mesh.triangles[t][2]); };
+
+  std::vector<char> visited(nt, 0);
+  for (int seed = 0; seed < nt; ++seed) {
+    if (visited[seed]) continue;
+    std::vector<int> component{seed};
+    std::deque<int> queue{seed};
+    visited[seed] = 1;
+    while (!queue.empty()) {
+      const int t = queue.front();
+      queue.pop_front();
+      const auto tri = mesh.triangles[t];
+      for (int k = 0; k < 3; ++k) {
+        const int a = tri[k], b = tri[(k + 1) % 3];
+        for (int u : edge_triangles[edge_key(a, b)]) {
+          if (u == t) continue;
+          // consistent neighbour runs through the shared edge as b -> a
+          const bool same_direction = has_directed_edge(mesh.triangles[u], a, b);
+          if (visited[u]) {
+            if (same_direction)
+              throw std::runtime_error("orient_outward: surface is not orientable (triangles " +
+                                       std::to_string(t) + " and " + std::to_string(u) + ")");
+            continue;
+          }
+          if (same_direction) flip(u);
+          visited[u] = 1;
+          component.push_back(u);
+          queue.push_back(u);
+        }
+      }
+    }
+    double volume = 0.0;
+    for (int t : component) {
+      const auto& tri = mesh.triangles[t];
+      volume += mesh.positions[tri[0]].dot(mesh.positions[tri[1]].cross(mesh.positions[tri[2]]));
+    }
+    if (volume < 0.0)
+      for (int t : component) flip(t);
+  }
+}
+
+}  // namespace geometry

@@ -1,0 +1,247 @@
+#include "geometry/msh_io.hpp"
+
+#include "geometry/gmsh_session.hpp"
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <fstream>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace geometry {
+
+namespace {
+
+void check_mesh_for_writing(const Mesh& mesh, const std::string& path) {
+  const std::string where = "write_msh(" + path + "): ";
+  if (mesh.triangles.empty()) throw std::invalid_argument(where + "the mesh has no triangles");
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    for (int v : mesh.triangles[t])
+      if (v < 0 || v >= mesh.num_nodes())
+        throw std::invalid_argument(where + "triangle " + std::to_string(t) + " refers to node " +
+                                    std::to_string(v) + " of " + std::to_string(mesh.num_nodes()));
+  for (const auto& [name, group] : mesh.element_groups)
+    for (int t : group)
+      if (t < 0 || t >= mesh.num_triangles())
+        throw std::invalid_argument(where + "element group \"" + name + "\" refers to triangle " +
+                                    std::to_string(t) + " of " +
+                                    std::to_string(mesh.num_triangles()));
+  for (const auto& [name, edges] : mesh.boundary_curves)
+    for (const auto& e : edges)
+      for (int v : e)
+        if (v < 0 || v >= mesh.num_nodes())
+          throw std::invalid_argument(where + "boundary curve \"" + name + "\" refers to node " +
+                                      std::to_string(v) + " of " + std::to_string(mesh.num_nodes()));
+}
+
+}  // namespace
+
+void write_msh(const Mesh& mesh, const std::string& path) {
+  std::vector<std::string> all;
+  for (const auto& [name, group] : mesh.element_groups) all.push_back(name);
+  write_msh(mesh, path, all);
+}
+
+void write_msh(const Mesh& mesh, const std::string& path,
+               const std::vector<std::string>& element_groups) {
+  check_mesh_for_writing(mesh, path);
+  for (const auto& name : element_groups)
+    if (!mesh.element_groups.count(name))
+      throw std::invalid_argument("write_msh(" + path + "): mesh has no element group \"" + name +
+                                  "\"");
+  const int nt = mesh.num_triangles();
+
+  // Membership signature of each triangle: the sorted indices (into element_groups) of the
+  // groups holding it. Each distinct signature becomes one discrete surface, so every triangle
+  // lies on exactly one geometric entity; a group's physical surface is the union of the
+  // surfaces whose signature contains it.
+  std::vector<std::vector<int>> signature(nt);
+  for (int g = 0; g < static_cast<int>(element_groups.size()); ++g)
+    for (int t : mesh.element_groups.at(element_groups[g])) {
+      auto& s = signature[t];
+      if (s.empty() || s.back() != g) s.push_back(g);  // groups are visited in increasing g
+    }
+  std::map<std::vector<int>, int> surface_of_signature;
+  std::vector<int> surface_of_triangle(nt);
+  for (int t = 0; t < nt; ++t) {  // surfaces numbered by first appearance in triangle order
+    auto it = surface_of_signature.emplace(signature[t],
+                                           static_cast<int>(surface_of_signature.size()) + 1);
+    surface_of_triangle[t] = it.first->second;
+  }
+  const int n_surfaces = static_cast<int>(surface_of_signature.size());
+  bool some_triangle_ungrouped = surface_of_signature.count(std::vector<int>{}) > 0;
+
+  // each node is classified on the first surface (in triangle order) that uses it
+  std::vector<int> surface_of_node(mesh.num_nodes(), 0);
+  for (int t = 0; t < nt; ++t)
+    for (int v : mesh.triangles[t])
+      if (surface_of_node[v] == 0) surface_of_node[v] = surface_of_triangle[t];
+  for (auto& s : surface_of_node)
+    if (s == 0) s = 1;  // isolated nodes: first surface
+
+  const std::string context = "gmsh could not write the mesh to " + path;
+  detail::GmshSession session("write_msh");
+  detail::gmsh_call(context, [&] {
+    for (int s = 1; s <= n_surfaces; ++s) gmsh::model::addDiscreteEntity(2, s);
+    int c = 0;
+    for (std::size_t k = 0; k < mesh.boundary_curves.size(); ++k) gmsh::model::addDiscreteEntity(1, ++c);
+
+    std::vector<std::vector<std::size_t>> node_tags(n_surfaces + 1);
+    std::vector<std::vector<double>> node_xyz(n_surfaces + 1);
+    for (int i = 0; i < mesh.num_nodes(); ++i) {
+      const int s = surface_of_node[i];
+      node_tags[s].push_back(static_cast<std::size_t>(i) + 1);
+      for (int d = 0; d < 3; ++d) node_xyz[s].push_back(mesh.positions[i][d]);
+    }
+    for (int s = 1; s <= n_surfaces; ++s)
+      if (!node_tags[s].empty()) gmsh::model::mesh::addNodes(2, s, node_tags[s], node_xyz[s]);
+
+    // triangle t is element t+1; line elements follow
+    std::vector<std::vector<std::size_t>> tri_tags(n_surfaces + 1), tri_nodes(n_surfaces + 1);
+    for (int t = 0; t < nt; ++t) {
+      const int s = surface_of_triangle[t];
+      tri_tags[s].push_back(static_cast<std::size_t>(t) + 1);
+      for (int v : mesh.triangles[t]) tri_nodes[s].push_back(static_cast<std::size_t>(v) + 1);
+    }
+    for (int s = 1; s <= n_surfaces; ++s)
+      gmsh::model::mesh::addElementsByType(s, 2, tri_tags[s], tri_nodes[s]);
+    std::size_t next_element = static_cast<std::size_t>(nt) + 1;
+    c = 0;
+    for (const auto& [name, edges] : mesh.boundary_curves) {
+      ++c;
+      std::vector<std::size_t> tags, nodes;
+      for (const auto& e : edges) {
+        tags.push_back(next_element++);
+        nodes.push_back(static_cast<std::size_t>(e[0]) + 1);
+        nodes.push_back(static_cast<std::size_t>(e[1]) + 1);
+      }
+      if (!tags.empty()) gmsh::model::mesh::addElementsByType(c, 1, tags, nodes);
+      const int p = gmsh::model::addPhysicalGroup(1, {c}, c);
+      gmsh::model::setPhysicalName(1, p, name);
+    }
+
+    for (int g = 0; g < static_cast<int>(element_groups.size()); ++g) {
+      std::vector<int> surfaces;
+      for (const auto& [sig, s] : surface_of_signature)
+        if (std::binary_search(sig.begin(), sig.end(), g)) surfaces.push_back(s);
+      std::sort(surfaces.begin(), surfaces.end());
+      if (surfaces.empty()) continue;  // an empty element group has no elements to tag
+      const int p = gmsh::model::addPhysicalGroup(2, surfaces, g + 1);
+      gmsh::model::setPhysicalName(2, p, element_groups[g]);
+    }
+
+    gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+    gmsh::option::setNumber("Mesh.Binary", 0);
+    gmsh::option::setNumber("Mesh.SaveParametric", 0);
+    // with physical groups present gmsh saves only their elements; keep ungrouped triangles
+    gmsh::option::setNumber("Mesh.SaveAll", some_triangle_ungrouped ? 1 : 0);
+    gmsh::write(path);
+  });
+  std::ifstream check(path);
+  if (!check) throw std::runtime_error(context + ": the file was not created");
+}
+
+Mesh read_msh(const std::string& path) {
+  {
+    std::ifstream probe(path);
+    if (!probe) throw std::runtime_error("read_msh: cannot open " + path);
+  }
+  const std::string context = "gmsh could not read " + path;
+  detail::GmshSession session("read_msh");
+  Mesh mesh;
+  detail::gmsh_call(context, [&] {
+    gmsh::open(path);
+
+    std::vector<std::size_t> tags;
+    std::vector<double> xyz, uv;
+    gmsh::model::mesh::getNodes(tags, xyz, uv, -1, -1, true, false);
+    std::map<std::size_t, Vec3> node_of_tag;
+    for (std::size_t i = 0; i < tags.size(); ++i)
+      node_of_tag.emplace(tags[i], Vec3(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
+    std::map<std::size_t, int> index_of_tag;  // node order by tag
+    for (const auto& [tag, x] : node_of_tag) {
+      index_of_tag.emplace(tag, mesh.num_nodes());
+      mesh.positions.push_back(x);
+    }
+    auto index = [&](std::size_t tag) {
+      auto it = index_of_tag.find(tag);
+      if (it == index_of_tag.end()) throw std::string("element refers to unknown node tag " +
+                                                      std::to_string(tag));
+      return it->second;
+    };
+
+    // triangles ordered by element tag; remember which surface each came from
+    struct Tri {
+      std::array<int, 3> nodes;
+      int surface;
+    };
+    std::map<std::size_t, Tri> triangle_of_tag;
+    gmsh::vectorpair surfaces;
+    gmsh::model::getEntities(surfaces, 2);
+    for (const auto& [dim, s] : surfaces) {
+      std::vector<int> types;
+      std::vector<std::vector<std::size_t>> etags, enodes;
+      gmsh::model::mesh::getElements(types, etags, enodes, dim, s);
+      for (std::size_t k = 0; k < types.size(); ++k) {
+        if (types[k] != 2)
+          throw std::string("surface " + std::to_string(s) + " holds elements of type " +
+                            std::to_string(types[k]) + " (only 3-node triangles are supported)");
+        for (std::size_t e = 0; e < etags[k].size(); ++e)
+          triangle_of_tag[etags[k][e]] = Tri{{index(enodes[k][3 * e]), index(enodes[k][3 * e + 1]),
+                                              index(enodes[k][3 * e + 2])},
+                                             s};
+      }
+    }
+    std::map<int, std::vector<int>> triangles_of_surface;
+    for (const auto& [tag, tri] : triangle_of_tag) {
+      triangles_of_surface[tri.surface].push_back(mesh.num_triangles());
+      mesh.triangles.push_back(tri.nodes);
+    }
+
+    auto physical_name = [](int dim, int tag) {
+      std::string name;
+      gmsh::model::getPhysicalName(dim, tag, name);
+      return name.empty() ? "physical_" + std::to_string(dim) + "_" + std::to_string(tag) : name;
+    };
+
+    gmsh::vectorpair groups;
+    gmsh::model::getPhysicalGroups(groups, 2);
+    for (const auto& [dim, p] : groups) {
+      std::vector<int> entities;
+      gmsh::model::getEntitiesForPhysicalGroup(dim, p, entities);
+      auto& group = mesh.element_groups[physical_name(dim, p)];
+      for (int s : entities) {
+        const auto& list = triangles_of_surface[s];
+        group.insert(group.end(), list.begin(), list.end());
+      }
+      std::sort(group.begin(), group.end());
+      group.erase(std::unique(group.begin(), group.end()), group.end());
+    }
+
+    groups.clear();
+    gmsh::model::getPhysicalGroups(groups, 1);
+    for (const auto& [dim, p] : groups) {
+      std::vector<int> entities;
+      gmsh::model::getEntitiesForPhysicalGroup(dim, p, entities);
+      std::map<std::size_t, std::array<int, 2>> edge_of_tag;
+      for (int c : entities) {
+        std::vector<std::size_t> etags, enodes;
+        gmsh::model::mesh::getElementsByType(1, etags, enodes, c);
+        for (std::size_t e = 0; e < etags.size(); ++e)
+          edge_of_tag[etags[e]] = {index(enodes[2 * e]), index(enodes[2 * e + 1])};
+      }
+      const std::string name = physical_name(dim, p);
+      auto& curve = mesh.boundary_curves[name];
+      for (const auto& [tag, edge] : edge_of_tag) curve.push_back(edge);
+      mesh.node_groups[name] = edge_nodes(curve);
+    }
+  });
+  return mesh;
+}
+
+}  // namespace geometry

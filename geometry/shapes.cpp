@@ -1,0 +1,300 @@
+#include "geometry/shapes.hpp"
+
+#include "geometry/gmsh_session.hpp"
+
+#include <gmsh.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace geometry {
+
+namespace {
+
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+void require_positive(double value, const char* name, const char* function) {
+  if (!(std::isfinite(value) && value > 0.0))
+    throw std::invalid_argument(std::string(function) + ": " + name + " must be positive and finite (got " +
+                                num(value) + ")");
+}
+
+void require_edge_not_larger(double edge_length, double size, const char* size_name,
+                             const char* function) {
+  if (edge_length > size)
+    throw std::invalid_argument(std::string(function) + ": edge_length (" + num(edge_length) +
+                                ") must not exceed the " + size_name + " (" + num(size) + ")");
+}
+
+// Uniform target size h, Frontal-Delaunay, curvature-blind (the target is set by the caller).
+void set_uniform_meshing_options(double h) {
+  gmsh::option::setNumber("Mesh.MeshSizeMin", h);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 1);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  gmsh::option::setNumber("Mesh.Algorithm", 6);  // Frontal-Delaunay
+  gmsh::option::setNumber("Mesh.ElementOrder", 1);
+  gmsh::option::setNumber("Mesh.RecombineAll", 0);
+  gmsh::option::setNumber("Mesh.Optimize", 1);
+}
+
+// What came out of gmsh: a compact mesh plus, per triangle, the gmsh surface it lies on, and the
+// gmsh node tag -> mesh index map.
+struct GmshTriangles {
+  Mesh mesh;
+  std::vector<int> surface_of_triangle;
+  std::unordered_map<std::size_t, int> index_of_tag;
+};
+
+// Collects every node (all dimensions, including boundary nodes; deduplicated by tag) and every
+// 3-node triangle of the current model; nodes not used by a triangle are dropped; the rest are
+// renumbered 0..n-1 by increasing gmsh tag. Throws if a surface holds another element type.
+GmshTriangles collect_triangles() {
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, true, false);
+  std::map<std::size_t, Vec3> node_of_tag;
+  for (std::size_t i = 0; i < node_tags.size(); ++i)
+    node_of_tag.emplace(node_tags[i], Vec3(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]));
+
+  GmshTriangles out;
+  std::vector<std::array<std::size_t, 3>> tag_triangles;
+  gmsh::vectorpair surfaces;
+  gmsh::model::getEntities(surfaces, 2);
+  for (const auto& [dim, tag] : surfaces) {
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> element_tags, element_nodes;
+    gmsh::model::mesh::getElements(types, element_tags, element_nodes, dim, tag);
+    for (std::size_t k = 0; k < types.size(); ++k) {
+      if (types[k] != 2)
+        throw std::runtime_error("gmsh produced elements of type " + std::to_string(types[k]) +
+                                 " on surface " + std::to_string(tag) +
+                                 " (only 3-node triangles, type 2, are supported)");
+      const auto& nodes = element_nodes[k];
+      for (std::size_t e = 0; e + 2 < nodes.size(); e += 3) {
+        tag_triangles.push_back({nodes[e], nodes[e + 1], nodes[e + 2]});
+        out.surface_of_triangle.push_back(tag);
+      }
+    }
+  }
+  std::map<std::size_t, int> used;
+  for (const auto& tri : tag_triangles)
+    for (std::size_t tag : tri) used.emplace(tag, 0);
+  int next = 0;
+  for (auto& [tag, index] : used) {
+    auto it = node_of_tag.find(tag);
+    if (it == node_of_tag.end())
+      throw std::runtime_error("gmsh triangle refers to unknown node tag " + std::to_string(tag));
+    index = next++;
+    out.mesh.positions.push_back(it->second);
+    out.index_of_tag.emplace(tag, index);
+  }
+  out.mesh.triangles.reserve(tag_triangles.size());
+  for (const auto& tri : tag_triangles)
+    out.mesh.triangles.push_back({used[tri[0]], used[tri[1]], used[tri[2]]});
+  if (out.mesh.triangles.empty()) throw std::runtime_error("gmsh produced no triangles");
+  return out;
+}
+
+std::vector<int> all_indices(int n) {
+  std::vector<int> v(n);
+  for (int i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+
+}  // namespace
+
+Mesh make_disc(double radius, double edge_length) {
+  require_positive(radius, "radius", "make_disc");
+  require_positive(edge_length, "edge_length", "make_disc");
+  require_edge_not_larger(edge_length, radius, "radius", "make_disc");
+  const std::string context = "gmsh could not mesh the disc (radius=" + num(radius) +
+                              ", edge_length=" + num(edge_length) + ")";
+  detail::GmshSession session("disc");
+  GmshTriangles g;
+  std::size_t centre_tag = 0;
+  detail::gmsh_call(context, [&] {
+    namespace geo = gmsh::model::geo;
+    const double h = edge_length, r = radius;
+    const int c = geo::addPoint(0, 0, 0, h);
+    const int p1 = geo::addPoint(r, 0, 0, h), p2 = geo::addPoint(0, r, 0, h);
+    const int p3 = geo::addPoint(-r, 0, 0, h), p4 = geo::addPoint(0, -r, 0, h);
+    const int a1 = geo::addCircleArc(p1, c, p2), a2 = geo::addCircleArc(p2, c, p3);
+    const int a3 = geo::addCircleArc(p3, c, p4), a4 = geo::addCircleArc(p4, c, p1);
+    const int loop = geo::addCurveLoop({a1, a2, a3, a4});
+    const int surface = geo::addPlaneSurface({loop});
+    geo::synchronize();
+    gmsh::model::mesh::embed(0, {c}, 2, surface);  // the centre is always a mesh node
+    set_uniform_meshing_options(h);
+    gmsh::model::mesh::generate(2);
+    g = collect_triangles();
+    std::vector<std::size_t> tags;
+    std::vector<double> xyz, uv;
+    gmsh::model::mesh::getNodes(tags, xyz, uv, 0, c, false, false);
+    if (tags.size() != 1) throw std::string("the embedded centre point has no mesh node");
+    centre_tag = tags[0];
+  });
+  Mesh mesh = std::move(g.mesh);
+  // +z normals (a plane surface mesh is consistently oriented; fix each triangle regardless)
+  for (auto& tri : mesh.triangles) {
+    const Vec3 n = (mesh.positions[tri[1]] - mesh.positions[tri[0]])
+                       .cross(mesh.positions[tri[2]] - mesh.positions[tri[0]]);
+    if (n.z() < 0.0) std::swap(tri[1], tri[2]);
+  }
+  auto centre = g.index_of_tag.find(centre_tag);
+  if (centre == g.index_of_tag.end())
+    throw std::runtime_error(context + ": the centre node is not used by any triangle");
+  mesh.node_groups["centre"] = {centre->second};
+  mesh.boundary_curves["rim"] = chain_edges(boundary_edges(mesh));
+  mesh.node_groups["rim"] = edge_nodes(mesh.boundary_curves["rim"]);
+  mesh.element_groups["membrane"] = all_indices(mesh.num_triangles());
+  return mesh;
+}
+
+Mesh make_capped_cylinder(double radius, double length, double edge_length) {
+  require_positive(radius, "radius", "make_capped_cylinder");
+  require_positive(length, "length", "make_capped_cylinder");
+  require_positive(edge_length, "edge_length", "make_capped_cylinder");
+  require_edge_not_larger(edge_length, radius, "radius", "make_capped_cylinder");
+  require_edge_not_larger(edge_length, length, "length", "make_capped_cylinder");
+  const std::string context = "gmsh could not mesh the capped cylinder (radius=" + num(radius) +
+                              ", length=" + num(length) + ", edge_length=" + num(edge_length) + ")";
+  detail::GmshSession session("capped_cylinder");
+  GmshTriangles g;
+  detail::gmsh_call(context, [&] {
+    gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, length, radius);
+    gmsh::model::occ::synchronize();
+    set_uniform_meshing_options(edge_length);
+    gmsh::model::mesh::generate(2);  // surfaces only: the volume stays unmeshed
+    g = collect_triangles();
+  });
+  Mesh mesh = std::move(g.mesh);
+  orient_outward(mesh);
+
+  // classify each gmsh surface by the z-extent of its nodes
+  std::map<int, std::pair<double, double>> z_range;
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    auto it = z_range.emplace(g.surface_of_triangle[t],
+                              std::make_pair(+INFINITY, -INFINITY)).first;
+    for (int v : mesh.triangles[t]) {
+      it->second.first = std::min(it->second.first, mesh.positions[v].z());
+      it->second.second = std::max(it->second.second, mesh.positions[v].z());
+    }
+  }
+  std::map<int, std::string> name_of_surface;
+  const double flat = 1e-9 * length;
+  for (const auto& [surface, range] : z_range) {
+    if (range.second - range.first > flat)
+      name_of_surface[surface] = "wall";
+    else
+      name_of_surface[surface] = (range.first < 0.5 * length) ? "cap_bottom" : "cap_top";
+  }
+  for (const char* name : {"wall", "cap_bottom", "cap_top"}) mesh.element_groups[name];
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    mesh.element_groups[name_of_surface[g.surface_of_triangle[t]]].push_back(t);
+  for (const char* name : {"wall", "cap_bottom", "cap_top"})
+    if (mesh.element_groups[name].empty())
+      throw std::runtime_error(context + ": gmsh returned no triangles for the " + name);
+  mesh.element_groups["all"] = all_indices(mesh.num_triangles());
+  return mesh;
+}
+
+Mesh make_sphere(double radius, double edge_length) {
+  require_positive(radius, "radius", "make_sphere");
+  require_positive(edge_length, "edge_length", "make_sphere");
+  require_edge_not_larger(edge_length, radius, "radius", "make_sphere");
+  const std::string context = "gmsh could not mesh the sphere (radius=" + num(radius) +
+                              ", edge_length=" + num(edge_length) + ")";
+  detail::GmshSession session("sphere");
+  GmshTriangles g;
+  detail::gmsh_call(context, [&] {
+    // Built-in kernel, eight octant patches (spherical transfinite fillings bounded by great-circle
+    // arcs): no degenerate poles, so triangles are as good as on the cylinder (an OCC sphere
+    // gives slivers of 6-16 degrees near its poles).
+    namespace geo = gmsh::model::geo;
+    const double h = edge_length, r = radius;
+    const int c = geo::addPoint(0, 0, 0, h);
+    const double axis[6][3] = {{r, 0, 0}, {0, r, 0}, {0, 0, r}, {-r, 0, 0}, {0, -r, 0}, {0, 0, -r}};
+    int p[6];
+    for (int i = 0; i < 6; ++i) p[i] = geo::addPoint(axis[i][0], axis[i][1], axis[i][2], h);
+    std::map<std::pair<int, int>, int> arc;  // (from, to) -> curve tag
+    auto signed_arc = [&](int i, int j) {
+      if (auto it = arc.find({i, j}); it != arc.end()) return it->second;
+      if (auto it = arc.find({j, i}); it != arc.end()) return -it->second;
+      return arc[{i, j}] = geo::addCircleArc(p[i], c, p[j]);
+    };
+    for (int x : {0, 3})
+      for (int y : {1, 4})
+        for (int z : {2, 5}) {
+          const int loop = geo::addCurveLoop({signed_arc(x, y), signed_arc(y, z), signed_arc(z, x)});
+          geo::addSurfaceFilling({loop}, -1, c);
+        }
+    geo::synchronize();
+    set_uniform_meshing_options(h);
+    gmsh::model::mesh::generate(2);
+    g = collect_triangles();
+  });
+  Mesh mesh = std::move(g.mesh);
+  orient_outward(mesh);
+  mesh.element_groups["surface"] = all_indices(mesh.num_triangles());
+  return mesh;
+}
+
+Mesh make_structured_rectangle(double lx, double ly, int nx, int ny) {
+  require_positive(lx, "lx", "make_structured_rectangle");
+  require_positive(ly, "ly", "make_structured_rectangle");
+  if (nx < 1)
+    throw std::invalid_argument("make_structured_rectangle: nx must be >= 1 (got " +
+                                std::to_string(nx) + ")");
+  if (ny < 1)
+    throw std::invalid_argument("make_structured_rectangle: ny must be >= 1 (got " +
+                                std::to_string(ny) + ")");
+  Mesh mesh;
+  auto node = [nx](int i, int j) { return j * (nx + 1) + i; };
+  mesh.positions.reserve(static_cast<std::size_t>(nx + 1) * (ny + 1));
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)  // lx * (i / nx) is exactly lx at i = nx
+      mesh.positions.emplace_back(lx * (static_cast<double>(i) / nx),
+                                  ly * (static_cast<double>(j) / ny), 0.0);
+  mesh.triangles.reserve(2 * static_cast<std::size_t>(nx) * ny);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = node(i, j), b = node(i + 1, j), c = node(i + 1, j + 1), d = node(i, j + 1);
+      if ((i + j) % 2 == 0) {  // diagonal a-c
+        mesh.triangles.push_back({a, b, c});
+        mesh.triangles.push_back({a, c, d});
+      } else {  // diagonal b-d: union-jack pattern, no preferred direction
+        mesh.triangles.push_back({a, b, d});
+        mesh.triangles.push_back({b, c, d});
+      }
+    }
+  // boundary curves, each traversed counter-clockwise around the rectangle (as in the triangles)
+  auto& bottom = mesh.boundary_curves["bottom"];
+  auto& right = mesh.boundary_curves["right"];
+  auto& top = mesh.boundary_curves["top"];
+  auto& left = mesh.boundary_curves["left"];
+  for (int i = 0; i < nx; ++i) bottom.push_back({node(i, 0), node(i + 1, 0)});
+  for (int j = 0; j < ny; ++j) right.push_back({node(nx, j), node(nx, j + 1)});
+  for (int i = nx; i > 0; --i) top.push_back({node(i, ny), node(i - 1, ny)});
+  for (int j = ny; j > 0; --j) left.push_back({node(0, j), node(0, j - 1)});
+  for (const auto& [name, edges] : mesh.boundary_curves) mesh.node_groups[name] = edge_nodes(edges);
+  mesh.element_groups["membrane"] = all_indices(mesh.num_triangles());
+  return mesh;
+}
+
+}  // namespace geometry

@@ -1,0 +1,47 @@
+#pragma once
+// VTK XML unstructured grid (.vtu, ASCII, every double written with %.17g so values round-trip
+// exactly) and ParaView collection (.pvd). Files are written to "<path>.tmp" and renamed, so a
+// reader never sees a half-written file.
+
+#include "geometry/mesh.hpp"
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace geometry {
+
+struct VtuField {
+  std::string name;
+  int components = 1;          // 1 scalar, 3 vector, 6 symmetric tensor (xx yy zz xy yz xz), 9 tensor
+  std::vector<double> values;  // size = components * (#points or #cells), point/cell-major
+};
+
+// Writes triangles (VTK_TRIANGLE = 5) at the given current positions (#nodes x 3 [m]) with point
+// and cell fields, all as Float64 DataArrays named after the field. Layout: values are
+// point/cell-major, i.e. values[components * i + c]. A 6-component field is a symmetric tensor
+// (xx yy zz xy yz xz) and is written EXPANDED to a 9-component full tensor, row-major
+// (xx xy xz, xy yy yz, xz yz zz), which every VTK/ParaView version and meshio read as a tensor;
+// other component counts are written as given. Connectivity/offsets are Int64, types UInt8.
+// Throws std::invalid_argument (naming the field) if a field has the wrong size or components < 1,
+// or a triangle refers to a missing node; std::runtime_error naming the path if the file cannot
+// be written.
+void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
+               const std::vector<std::array<int, 3>>& triangles,
+               const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields);
+
+// A .pvd time series: each entry a (time, file relative to the .pvd) pair; write() rewrites the
+// whole collection so that a run stopped at any moment leaves a readable series.
+class PvdSeries {
+ public:
+  explicit PvdSeries(std::string path) : path_(std::move(path)) {}
+  void add(double time, const std::string& relative_file);
+  void write() const;
+
+ private:
+  std::string path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace geometry

@@ -1,0 +1,93 @@
+#pragma once
+// The "improved" spring-mass membrane (physics.md §1, Eq 2-3): three edge springs per triangle
+// whose tensions are those of a constant-strain triangle written in edge form,
+//   T = V B^T D B delta,  B = A^{-1} diag(1/L_k),   (Eq 2, linear measure)
+//   T_k = V (l_k / L_k^2) [A^{-T} S]_k,  S = D A^{-1} e,  e_k = (l_k^2 - L_k^2)/(2 L_k^2)   (Green)
+// Forces depend on current edge lengths only, so the model is exactly rotation invariant.
+// Precompute/evaluate split: the constructor turns the reference mesh into per-element constants;
+// the evaluation kernels are allocation-free loops over plain arrays.
+
+#include "geometry/mesh.hpp"
+#include "springmass/material.hpp"
+#include "springmass/tension_field.hpp"
+
+#include <array>
+#include <vector>
+
+namespace springmass {
+
+struct MembraneModel {
+  Material material;
+  StrainMeasure strain = StrainMeasure::green;
+  Wrinkling wrinkling = Wrinkling::none;
+};
+
+// Per-element data read by the force kernel every step (88 bytes).
+struct ElementHot {
+  std::array<int, 3> nodes;   // n0 n1 n2; edge k joins nodes k and (k+1)%3
+  int pad = 0;
+  std::array<double, 3> rest; // L_k [m] (linear) or L_k^2 [m^2] (green)
+  std::array<double, 6> k;    // symmetric 3x3 edge stiffness (11 22 33 12 13 23), see .cpp
+};
+
+// Per-element data for strain recovery, wrinkling and output.
+struct ElementFrame {
+  std::array<double, 9> a_inv;  // A^{-1} (row-major), A_k = (cos^2, sin^2, sin cos) of edge k
+  std::array<double, 3> rest_length;  // L_k [m]
+  double area = 0;                    // A_e [m^2]
+  double volume = 0;                  // V = A_e t [m^3]
+  std::array<double, 3> e1, e2;       // orthonormal in-plane reference frame (e1 along edge 0)
+};
+
+// State of one element at a configuration, in its local reference frame.
+struct ElementState {
+  std::array<double, 3> strain{};  // (e_x, e_y, gamma_xy) [-]: Green-Lagrange or small strain
+  std::array<double, 3> stress{};  // (S_x, S_y, S_xy) [Pa]: 2nd Piola-Kirchhoff (green) / stress
+  WrinkleState state = WrinkleState::taut;
+  double energy = 0;               // strain energy of the element [J]
+};
+
+class Membrane {
+ public:
+  Membrane(const geometry::Mesh& reference, const MembraneModel& model);
+
+  // f += F_int(x); x, f: #nodes*3 [m], [N]. No allocation.
+  void add_internal_forces(const double* x, double* f) const;
+  // Total strain energy [J] at x.
+  double strain_energy(const double* x) const;
+  ElementState element_state(const double* x, int e) const;
+
+  const MembraneModel& model() const { return model_; }
+  const std::vector<ElementHot>& hot() const { return hot_; }
+  const std::vector<ElementFrame>& frames() const { return frames_; }
+  int num_elements() const { return static_cast<int>(hot_.size()); }
+
+ private:
+  template <StrainMeasure S>
+  void add_forces_elastic(const double* x, double* f) const;
+  template <StrainMeasure S>
+  void add_forces_tension_field(const double* x, double* f) const;
+
+  MembraneModel model_;
+  PlaneStress d_;
+  std::vector<ElementHot> hot_;
+  std::vector<ElementFrame> frames_;
+};
+
+// A local in-plane symmetric tensor (v_x, v_y, v_xy) of an element as a 3x3 tensor in global
+// reference coordinates. engineering_shear: v_xy is gamma_xy (strains), else the tensor component.
+std::array<double, 9> local_to_global(const ElementFrame& frame, const std::array<double, 3>& v,
+                                      bool engineering_shear);
+
+// Lumped nodal masses, the corrected Eq 1: m_i = rho t sum_k (alpha_ik / pi) A_k [kg], #nodes.
+std::vector<double> lumped_masses(const geometry::Mesh& mesh, double mass_per_area);
+
+// The stable time step bound used by the solver [s]: dt = 2 / max_e omega_e, the element
+// eigenvalue bound of the lumped-mass, small-strain membrane (provably stable; papers/derivations.md).
+// physics.md states l_min / c_L; on meshes with right-angled or obtuse triangles that estimate is
+// not safe (the unit tests show a structured right-triangle grid blowing up at 0.9 l_min/c_L).
+double stable_time_step(const geometry::Mesh& mesh, const Material& material);
+// l_min / c_L [s] (physics.md §1 "Stability"), reported beside the bound.
+double characteristic_time_step(const geometry::Mesh& mesh, const Material& material);
+
+}  // namespace springmass

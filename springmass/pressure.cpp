@@ -1,0 +1,36 @@
+#include "springmass/pressure.hpp"
+
+namespace springmass {
+
+void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, double p_gauge,
+                         const double* x, double* f) {
+  const double s = p_gauge / 6.0;  // (p/3) * (1/2)|cross| per node
+  for (const auto& t : triangles) {
+    const double* x0 = x + 3 * t[0];
+    const double* x1 = x + 3 * t[1];
+    const double* x2 = x + 3 * t[2];
+    const double a0 = x1[0] - x0[0], a1 = x1[1] - x0[1], a2 = x1[2] - x0[2];
+    const double b0 = x2[0] - x0[0], b1 = x2[1] - x0[1], b2 = x2[2] - x0[2];
+    const double n0 = s * (a1 * b2 - a2 * b1), n1 = s * (a2 * b0 - a0 * b2), n2 = s * (a0 * b1 - a1 * b0);
+    for (int k = 0; k < 3; ++k) {
+      double* fk = f + 3 * t[k];
+      fk[0] += n0;
+      fk[1] += n1;
+      fk[2] += n2;
+    }
+  }
+}
+
+double enclosed_volume(const std::vector<std::array<int, 3>>& triangles, const double* x) {
+  double v = 0;
+  for (const auto& t : triangles) {
+    const double* a = x + 3 * t[0];
+    const double* b = x + 3 * t[1];
+    const double* c = x + 3 * t[2];
+    v += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) +
+         a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return v / 6.0;
+}
+
+}  // namespace springmass

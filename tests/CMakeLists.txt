@@ -1,0 +1,28 @@
+# Boost.Test unit tests, one executable per source folder (tests/<folder>/ mirrors <folder>/).
+# Each executable is registered with ctest under the label "unit".
+function(inflate_unit_test folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target unit_${folder})
+  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/unit_main.cpp ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} Boost::unit_test_framework)
+  target_compile_definitions(${target} PRIVATE BOOST_TEST_DYN_LINK
+    INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" INFLATE_PYTHON="${INFLATE_PYTHON}")
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  add_test(NAME ${target} COMMAND ${target} --log_level=test_suite --report_level=short)
+  set_tests_properties(${target} PROPERTIES LABELS unit)
+endfunction()
+
+inflate_unit_test(geometry geometry)
+inflate_unit_test(springmass springmass geometry)
+inflate_unit_test(apps inflate_driver)
+
+if(TARGET inflate)
+# Command-line contract (exit codes, messages, outputs read back by independent readers).
+add_test(NAME cli_contract
+  COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate> PYTHON=${INFLATE_PYTHON}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+set_tests_properties(cli_contract PROPERTIES LABELS unit)
+endif()

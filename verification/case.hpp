@@ -1,0 +1,73 @@
+#pragma once
+// Verification cases: data plus a criterion (design.md "Verification cases"). Each case writes
+// DIR/<id>/result.json {"case", "passed", "criteria": [{name, value, limit, passed}], "figures"}.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace verification {
+
+struct CaseContext {
+  std::string id;
+  std::string out_dir;     // DIR/<id>, created by the runner
+  std::string case_dir;    // verification/cases/<id> (scenes, README)
+  bool full = false;       // full resolution (inflate verify --full) instead of CI resolution
+  bool quiet = false;
+  // Data folder of another case (cases may share scenes).
+  std::string source_case_dir(const std::string& other) const;
+};
+
+struct Criterion {
+  std::string name;
+  double value = 0;
+  double limit = 0;
+  bool upper = true;  // passed if value <= limit (upper) or value >= limit (lower)
+  bool passed = false;
+};
+
+struct CaseResult {
+  std::string id;
+  std::vector<Criterion> criteria;
+  std::vector<std::string> figures;
+  nlohmann::json data = nlohmann::json::object();  // measured numbers (tables) for the report
+  bool passed() const;
+  // value <= limit
+  void at_most(const std::string& name, double value, double limit);
+  // value >= limit
+  void at_least(const std::string& name, double value, double limit);
+};
+
+using CaseFunction = CaseResult (*)(const CaseContext&);
+
+struct CaseInfo {
+  std::string id;
+  std::string summary;
+  CaseFunction run;
+};
+
+const std::vector<CaseInfo>& all_cases();
+
+// Runs the named cases (all if empty) into dir; writes result.json per case and dir/report.md.
+// Returns 0 if every criterion passed, 1 otherwise; throws std::invalid_argument for unknown ids.
+int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool full, bool quiet);
+
+// Writes rows as CSV with a header line.
+void write_csv(const std::string& path, const std::vector<std::string>& header,
+               const std::vector<std::vector<double>>& rows);
+
+// Runs verification/plots/<script> with the Debian python3 and matplotlib; returns true and
+// records the figure if the PNG was written.
+bool make_figure(CaseResult& result, const CaseContext& ctx, const std::string& script,
+                 const std::vector<std::string>& args, const std::string& png_name);
+
+// Root of the source tree (scenes, plot scripts): $INFLATE_SOURCE_DIR or the configured path.
+std::string source_dir();
+
+// Observed order of convergence between consecutive levels and the least-squares slope of
+// log(error) against log(h).
+std::vector<double> observed_orders(const std::vector<double>& h, const std::vector<double>& err);
+double fitted_order(const std::vector<double>& h, const std::vector<double>& err);
+
+}  // namespace verification

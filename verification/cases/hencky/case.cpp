@@ -1,0 +1,100 @@
+// Case `hencky`: clamped circular disc under uniform pressure; spring-mass steady state vs
+// Hencky's exact solution (computed by shooting, verification/exact/hencky.hpp).
+
+#include "apps/run_driver.hpp"
+#include "verification/case.hpp"
+#include "verification/cases/hencky/hencky_case.hpp"
+#include "verification/exact/hencky.hpp"
+
+#include <cmath>
+#include <iostream>
+
+namespace verification {
+
+HenckyLevel run_hencky_level(const CaseContext& ctx, const inflate_app::Scene& base, double edge_length,
+                             const std::string& subdir, bool vtu) {
+  inflate_app::Scene sc = base;
+  sc.mesh.edge_length = edge_length;
+  sc.output.vtu = vtu;
+  const inflate_app::PreparedRun run = inflate_app::prepare_run(sc);
+  inflate_app::RunOptions opt;
+  opt.quiet = ctx.quiet;
+  inflate_app::RunResult res = inflate_app::run_springmass(run, ctx.out_dir + "/" + subdir, opt);
+  HenckyLevel lv;
+  lv.edge_length = edge_length;
+  lv.nodes = run.mesh.num_nodes();
+  lv.triangles = run.mesh.num_triangles();
+  lv.steps = res.simulation->steps_taken();
+  lv.wall_time = res.summary.value("wall_time_s", 0.0);
+  lv.status = res.status;
+  const int c = run.mesh.node_groups.at("centre").front();
+  lv.centre_deflection = res.simulation->positions()[3 * c + 2] - run.mesh.positions[c].z();
+  for (int i = 0; i < run.mesh.num_nodes(); ++i) {
+    lv.radius.push_back(std::hypot(run.mesh.positions[i].x(), run.mesh.positions[i].y()));
+    lv.deflection.push_back(res.simulation->positions()[3 * i + 2] - run.mesh.positions[i].z());
+  }
+  return lv;
+}
+
+CaseResult hencky_case(const CaseContext& ctx) {
+  CaseResult r;
+  const inflate_app::Scene base = inflate_app::load_scene(ctx.case_dir + "/scene.json");
+  const auto& mat = base.membrane.material;
+  const double a = base.mesh.radius, p = base.pressure.gauge;
+  const HenckySolution exact = solve_hencky(mat.poisson_ratio);
+  const double w_exact = exact.centre_deflection(a, p, mat.youngs_modulus, mat.thickness);
+  r.data["hencky_coefficient"] = exact.coefficient;
+  r.data["hencky_s0"] = exact.s0;
+  r.data["exact_centre_deflection_m"] = w_exact;
+
+  std::vector<double> divisions = {8, 12, 16, 24, 32};
+  if (ctx.full) divisions.insert(divisions.end(), {48, 64, 96});
+  std::vector<double> h, err;
+  std::vector<std::vector<double>> rows;
+  HenckyLevel finest;
+  for (std::size_t k = 0; k < divisions.size(); ++k) {
+    const bool last = k + 1 == divisions.size();
+    HenckyLevel lv = run_hencky_level(ctx, base, a / divisions[k], "level_" + std::to_string(k), last);
+    const double e = std::abs(lv.centre_deflection - w_exact) / w_exact;
+    h.push_back(lv.edge_length);
+    err.push_back(e);
+    rows.push_back({lv.edge_length, double(lv.nodes), double(lv.triangles), lv.centre_deflection, e,
+                    k ? std::log(err[k - 1] / e) / std::log(h[k - 1] / h[k]) : std::nan(""), double(lv.steps),
+                    lv.wall_time});
+    if (!ctx.quiet)
+      std::cerr << "  h = a/" << divisions[k] << ": w0 = " << lv.centre_deflection << " m, error " << e << " ("
+                << lv.status << ", " << lv.steps << " steps)\n";
+    r.at_most("level a/" + std::to_string(int(divisions[k])) + " reached steady state (0 = yes)",
+              lv.status == "steady" ? 0.0 : 1.0, 0.0);
+    if (last) finest = lv;
+  }
+  write_csv(ctx.out_dir + "/convergence.csv",
+            {"edge_length", "nodes", "triangles", "centre_deflection", "relative_error", "observed_order", "steps",
+             "wall_time_s"},
+            rows);
+  std::vector<std::vector<double>> prof, ex;
+  for (std::size_t i = 0; i < finest.radius.size(); ++i) prof.push_back({finest.radius[i], finest.deflection[i]});
+  for (std::size_t i = 0; i < exact.rho.size(); i += 10)
+    ex.push_back({exact.rho[i] * a, exact.deflection(exact.rho[i] * a, a, p, mat.youngs_modulus, mat.thickness)});
+  write_csv(ctx.out_dir + "/profile_numerical.csv", {"r", "w"}, prof);
+  write_csv(ctx.out_dir + "/profile_exact.csv", {"r", "w"}, ex);
+
+  const double order = fitted_order(h, err);
+  r.data["levels"] = rows;
+  r.data["fitted_order"] = order;
+  r.data["orders"] = observed_orders(h, err);
+  r.at_most("relative error of centre deflection at the finest level", err.back(), 0.01);
+  // CST with lumped loads converges at second order in h; unstructured, non-nested meshes scatter.
+  r.at_least("least-squares order of convergence", order, 1.5);
+  make_figure(r, ctx, "convergence.py",
+              {ctx.out_dir + "/convergence.csv", "edge_length", "relative_error", "Hencky disc: centre deflection",
+               "edge length h [m]", "relative error |w0 - w0_exact| / w0_exact"},
+              "hencky_convergence.png");
+  make_figure(r, ctx, "profile.py",
+              {ctx.out_dir + "/profile_numerical.csv", ctx.out_dir + "/profile_exact.csv",
+               "Hencky disc: deflected profile (finest level)"},
+              "hencky_profile.png");
+  return r;
+}
+
+}  // namespace verification

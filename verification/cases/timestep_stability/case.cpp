@@ -1,0 +1,72 @@
+// Case `timestep_stability`: a time-step sweep on the Hencky disc. The observed critical step
+// (bisection between the largest stable and the smallest unstable factor) vs the bound l_min/c_L.
+
+#include "apps/run_driver.hpp"
+#include "verification/case.hpp"
+
+#include <cmath>
+#include <iostream>
+
+namespace verification {
+
+namespace {
+
+// Runs `steps` steps at dt = factor * bound; true if the run stayed stable.
+bool stable_at(const CaseContext& ctx, inflate_app::Scene sc, double factor, double bound, int steps,
+               const std::string& subdir) {
+  sc.time.dt = factor * bound;
+  sc.time.allow_unstable_dt = true;
+  sc.time.end = steps * sc.time.dt;
+  sc.time.steady_residual = 0;
+  sc.output.vtu = false;
+  sc.output.interval = sc.time.end;
+  sc.output.history_interval = 20 * sc.time.dt;
+  const inflate_app::PreparedRun run = inflate_app::prepare_run(sc);
+  inflate_app::RunOptions opt;
+  opt.quiet = true;
+  const inflate_app::RunResult res = inflate_app::run_springmass(run, ctx.out_dir + "/" + subdir, opt);
+  return res.complete;
+}
+
+}  // namespace
+
+CaseResult timestep_stability_case(const CaseContext& ctx) {
+  CaseResult r;
+  inflate_app::Scene sc = inflate_app::load_scene(ctx.source_case_dir("hencky") + "/scene.json");
+  sc.mesh.edge_length = sc.mesh.radius / (ctx.full ? 24 : 12);
+  const double bound = inflate_app::prepare_run(sc).dt_bound;
+  const int steps = ctx.full ? 6000 : 3000;
+  std::vector<std::vector<double>> rows;
+  double lo = 0, hi = 0;
+  int k = 0;
+  for (double f : {0.5, 0.9, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0}) {
+    const bool ok = stable_at(ctx, sc, f, bound, steps, "sweep_" + std::to_string(k++));
+    rows.push_back({f, ok ? 1.0 : 0.0});
+    if (ok && hi == 0) lo = f;
+    if (!ok && hi == 0) hi = f;
+    if (!ctx.quiet) std::cerr << "  dt = " << f << " x bound: " << (ok ? "stable" : "unstable") << "\n";
+  }
+  const bool stable_09 = rows[1][1] == 1.0;
+  if (hi > 0) {  // bisect the critical factor to 1 %
+    while (hi - lo > 0.01 * lo) {
+      const double mid = 0.5 * (lo + hi);
+      const bool ok = stable_at(ctx, sc, mid, bound, steps, "bisect_" + std::to_string(k++));
+      rows.push_back({mid, ok ? 1.0 : 0.0});
+      (ok ? lo : hi) = mid;
+    }
+  }
+  const double critical = hi > 0 ? 0.5 * (lo + hi) : std::nan("");
+  write_csv(ctx.out_dir + "/sweep.csv", {"dt_over_bound", "stable"}, rows);
+  r.data["dt_bound_s"] = bound;
+  r.data["critical_over_bound"] = critical;
+  r.data["steps_per_trial"] = steps;
+  if (!ctx.quiet) std::cerr << "  observed critical dt = " << critical << " x bound\n";
+  r.at_least("stable at 0.9 x bound (1 = yes)", stable_09 ? 1.0 : 0.0, 1.0);
+  r.at_least("observed critical dt / bound (bound is safe)", critical, 1.0);
+  r.at_most("observed critical dt / bound (bound is not wasteful)", critical, 3.0);
+  make_figure(r, ctx, "stability_sweep.py", {ctx.out_dir + "/sweep.csv", std::to_string(critical)},
+              "timestep_sweep.png");
+  return r;
+}
+
+}  // namespace verification

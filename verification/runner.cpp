@@ -1,0 +1,161 @@
+#include "verification/case.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace verification {
+
+namespace fs = std::filesystem;
+
+bool CaseResult::passed() const {
+  if (criteria.empty()) return false;  // a case that measured nothing has not passed
+  for (const auto& c : criteria)
+    if (!c.passed) return false;
+  return true;
+}
+
+void CaseResult::at_most(const std::string& name, double value, double limit) {
+  criteria.push_back({name, value, limit, true, std::isfinite(value) && value <= limit});
+}
+
+void CaseResult::at_least(const std::string& name, double value, double limit) {
+  criteria.push_back({name, value, limit, false, std::isfinite(value) && value >= limit});
+}
+
+std::string CaseContext::source_case_dir(const std::string& other) const {
+  return source_dir() + "/verification/cases/" + other;
+}
+
+std::string source_dir() {
+  if (const char* env = std::getenv("INFLATE_SOURCE_DIR")) return env;
+  return INFLATE_SOURCE_DIR;
+}
+
+void write_csv(const std::string& path, const std::vector<std::string>& header,
+               const std::vector<std::vector<double>>& rows) {
+  std::ofstream out(path);
+  for (std::size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
+  out << "\n" << std::setprecision(12);
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) out << (i ? "," : "") << r[i];
+    out << "\n";
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+bool make_figure(CaseResult& result, const CaseContext& ctx, const std::string& script,
+                 const std::vector<std::string>& args, const std::string& png_name) {
+  std::ostringstream cmd;
+  cmd << "MPLBACKEND=Agg " << INFLATE_PYTHON << " '" << source_dir() << "/verification/plots/" << script << "'";
+  for (const auto& a : args) cmd << " '" << a << "'";
+  const std::string png = ctx.out_dir + "/" + png_name;
+  cmd << " '" << png << "' 2>'" << ctx.out_dir << "/" << png_name << ".log'";
+  const int rc = std::system(cmd.str().c_str());
+  if (rc == 0 && fs::exists(png)) {
+    result.figures.push_back(png_name);
+    fs::remove(ctx.out_dir + "/" + png_name + ".log");
+    return true;
+  }
+  std::cerr << "[inflate verify] figure " << png_name << " was not drawn (see " << png << ".log)\n";
+  return false;
+}
+
+std::vector<double> observed_orders(const std::vector<double>& h, const std::vector<double>& err) {
+  std::vector<double> p;
+  for (std::size_t i = 1; i < h.size(); ++i) p.push_back(std::log(err[i - 1] / err[i]) / std::log(h[i - 1] / h[i]));
+  return p;
+}
+
+double fitted_order(const std::vector<double>& h, const std::vector<double>& err) {
+  const std::size_t n = h.size();
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = std::log(h[i]), y = std::log(err[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+namespace {
+
+nlohmann::json to_json(const CaseResult& r) {
+  nlohmann::json j;
+  j["case"] = r.id;
+  j["passed"] = r.passed();
+  j["criteria"] = nlohmann::json::array();
+  for (const auto& c : r.criteria)
+    j["criteria"].push_back({{"name", c.name}, {"value", c.value}, {"limit", c.limit},
+                             {"relation", c.upper ? "<=" : ">="}, {"passed", c.passed}});
+  j["figures"] = r.figures;
+  j["data"] = r.data;
+  return j;
+}
+
+}  // namespace
+
+int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool full, bool quiet) {
+  std::vector<const CaseInfo*> selected;
+  if (ids.empty()) {
+    for (const auto& c : all_cases()) selected.push_back(&c);
+  } else {
+    for (const auto& id : ids) {
+      const CaseInfo* found = nullptr;
+      for (const auto& c : all_cases())
+        if (c.id == id) found = &c;
+      if (!found) {
+        std::string names;
+        for (const auto& c : all_cases()) names += " " + c.id;
+        throw std::invalid_argument("unknown verification case \"" + id + "\" (cases:" + names + ")");
+      }
+      selected.push_back(found);
+    }
+  }
+  fs::create_directories(dir);
+  std::ostringstream report;
+  report << "# Verification report\n\nResolution: " << (full ? "full" : "CI") << "\n\n"
+         << "| case | passed | criterion | value | limit |\n|---|---|---|---|---|\n";
+  bool all_passed = true;
+  for (const CaseInfo* c : selected) {
+    CaseContext ctx;
+    ctx.id = c->id;
+    ctx.out_dir = dir + "/" + c->id;
+    ctx.case_dir = source_dir() + "/verification/cases/" + c->id;
+    ctx.full = full;
+    ctx.quiet = quiet;
+    fs::create_directories(ctx.out_dir);
+    if (!quiet) std::cerr << "[inflate verify] " << c->id << ": " << c->summary << "\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    CaseResult r;
+    try {
+      r = c->run(ctx);
+    } catch (const std::exception& e) {
+      r.criteria.push_back({std::string("case ran without error: ") + e.what(), 1, 0, true, false});
+    }
+    r.id = c->id;
+    r.data["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::ofstream(ctx.out_dir + "/result.json") << std::setw(2) << to_json(r) << "\n";
+    all_passed = all_passed && r.passed();
+    for (const auto& cr : r.criteria) {
+      report << "| " << c->id << " | " << (cr.passed ? "yes" : "**NO**") << " | " << cr.name << " | "
+             << std::setprecision(6) << cr.value << " | " << (cr.upper ? "<= " : ">= ") << cr.limit << " |\n";
+    }
+    std::cerr << "[inflate verify] " << c->id << ": " << (r.passed() ? "PASSED" : "FAILED") << "\n";
+    for (const auto& cr : r.criteria)
+      std::cerr << "    " << (cr.passed ? "ok  " : "FAIL") << " " << cr.name << " = " << std::setprecision(6)
+                << cr.value << (cr.upper ? " <= " : " >= ") << cr.limit << "\n";
+  }
+  std::ofstream(dir + "/report.md") << report.str();
+  return all_passed ? 0 : 1;
+}
+
+}  // namespace verification
