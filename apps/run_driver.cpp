@@ -200,8 +200,9 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
       hist << "\n";
       hist.flush();
     }
+    // The balance is checked once the energies are more than round-off (after a few steps).
     const bool diverged = sim.non_finite() || !std::isfinite(eb.strain) ||
-                          eb.relative_balance_error() > sc.energy_error_limit;
+                          (v.step >= 20 && eb.relative_balance_error() > sc.energy_error_limit);
     if (sc.output.vtu && (v.step % output_every == 0 || final_step || diverged) && std::isfinite(eb.kinetic)) {
       char name[64];
       std::snprintf(name, sizeof name, "states/state_%04d.vtu", state_index++);

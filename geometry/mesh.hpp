@@ -35,7 +35,7 @@ double triangle_area(const Mesh& mesh, int t);
 double total_area(const Mesh& mesh);
 // Enclosed volume (1/6) sum x0.(x1 x x2) [m^3]; meaningful for closed, outward-oriented surfaces.
 double enclosed_volume(const Mesh& mesh);
-// Shortest edge [m].
+// Shortest edge [m] (+infinity for a mesh without triangles).
 double min_edge_length(const Mesh& mesh);
 // Unique undirected edges (i < j), sorted.
 std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh);

@@ -13,8 +13,10 @@ namespace geometry {
 // 2-node line elements (their directions kept), numbered after the triangles. Each distinct
 // combination of element groups holding a triangle is one discrete surface, so every triangle
 // lies on exactly one entity and the physical surface of a group is the union of the surfaces
-// whose combination contains it (e.g. "all" = "wall" + "cap_bottom" + "cap_top"). Physical tags:
-// surfaces 1.. in element-group (name) order, curves 1.. in boundary-curve (name) order.
+// whose combination contains it (e.g. "all" = "wall" + "cap_bottom" + "cap_top"). Physical tags
+// (= deal.II material / boundary ids): surfaces 1.. in element-group (name) order, curves 1.. in
+// boundary-curve (name) order; empty element groups are skipped. Nodes are classified on the
+// first surface using them.
 // No physical points and no seam lines are written; node groups that are not boundary curves
 // (e.g. the disc's "centre") are therefore NOT stored in the file.
 // Note: deal.II's stream reader (GridIn::read_msh(std::istream&)) rejects entities carrying more
@@ -23,7 +25,8 @@ namespace geometry {
 // Throws std::invalid_argument for inconsistent meshes, std::runtime_error naming the path if
 // gmsh cannot write it.
 void write_msh(const Mesh& mesh, const std::string& path);
-// Same, with physical surfaces only for the listed element groups (all triangles are written).
+// Same, with physical surfaces only for the listed element groups, tagged 1.. in the order given
+// (all triangles are still written), e.g. {"wall", "cap_bottom", "cap_top"} for a cylinder.
 void write_msh(const Mesh& mesh, const std::string& path,
                const std::vector<std::string>& element_groups);
 // Reads a file written by write_msh (or any triangle .msh): node order by tag, triangles ordered

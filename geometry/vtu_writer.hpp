@@ -36,7 +36,8 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
 class PvdSeries {
  public:
   explicit PvdSeries(std::string path) : path_(std::move(path)) {}
-  void add(double time, const std::string& relative_file);
+  void add(double time, const std::string& relative_file);  // time [s] (or load parameter)
+  // Writes "<path>.tmp" then renames it over the .pvd; throws std::runtime_error naming the path.
   void write() const;
 
  private:
