@@ -22,7 +22,7 @@ geometry::Mesh build_mesh(const MeshSpec& spec) {
   try {
     if (spec.shape == "disc") return geometry::make_disc(spec.radius, spec.edge_length);
     if (spec.shape == "capped_cylinder")
-      return geometry::make_capped_cylinder(spec.radius, spec.length, spec.edge_length);
+      return geometry::make_capped_cylinder(spec.radius, spec.length, spec.edge_length, spec.structured);
     if (spec.shape == "sphere") return geometry::make_sphere(spec.radius, spec.edge_length);
   } catch (const std::invalid_argument& e) {
     throw SceneError("", "mesh", e.what());
@@ -181,6 +181,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   int state_index = 0;
   std::string status = "finished", message;
   double residual = std::nan("");
+  int steady_checks = 0;
   const auto wall0 = clock::now();
   auto last_progress = wall0;
 
@@ -188,9 +189,12 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     const bool final_step = v.step == n_steps;
     const auto& eb = sim.energy();
     residual = sim.relative_residual();
-    double umax = 0;
-    for (int i = 0; i < run.mesh.num_nodes(); ++i)
+    double umax = 0, vmax = 0;
+    for (int i = 0; i < run.mesh.num_nodes(); ++i) {
       umax = std::max(umax, (geometry::Vec3(v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]) - run.mesh.positions[i]).norm());
+      vmax = std::max(vmax, std::sqrt(v.velocity(3 * i) * v.velocity(3 * i) + v.velocity(3 * i + 1) * v.velocity(3 * i + 1) +
+                                      v.velocity(3 * i + 2) * v.velocity(3 * i + 2)));
+    }
     if (v.step % history_every == 0 || final_step) {
       hist << v.time << "," << v.step << "," << eb.kinetic << "," << eb.strain << "," << eb.external_work << ","
            << eb.damping_dissipation << "," << eb.balance_error() << "," << sim.pressure_region(reg).gauge_pressure
@@ -218,8 +222,11 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         << (sim.non_finite() ? "" : std::to_string(eb.relative_balance_error()))
         << "; dt = " << run.dt << " s, stable bound " << run.dt_bound << " s";
       message = m.str();
-    } else if (sc.time.steady_residual > 0 && residual < sc.time.steady_residual && v.step > 0) {
-      status = "steady";
+    } else if (sc.time.steady_tolerance > 0 && v.step > 0) {
+      // Remaining change of a damped relaxation ~ |v| / (alpha/2); three checks in a row so that
+      // a turning point of an oscillation does not count.
+      steady_checks = vmax * 2.0 / sc.damping_alpha < sc.time.steady_tolerance * umax ? steady_checks + 1 : 0;
+      if (steady_checks >= 3) status = "steady";
     }
   };
 
@@ -228,7 +235,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     const double ramp = sc.pressure.ramp_time > 0 ? std::min(1.0, t / sc.pressure.ramp_time) : 1.0;
     sim.set_gauge_pressure(reg, sc.pressure.gauge * ramp);
     const bool observe = s % history_every == 0 || s % output_every == 0 || s == n_steps ||
-                         (s % 64 == 0 && sc.time.steady_residual > 0);
+                         (s % 64 == 0 && sc.time.steady_tolerance > 0);
     sim.step(observe ? &observer : nullptr);
     if (!observe && sim.non_finite()) {  // catch a blow-up between samples
       sim.step(&observer);

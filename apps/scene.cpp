@@ -131,6 +131,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (sc.mesh.shape == "capped_cylinder") {
       sc.mesh.length = m.required_number("length");
       require_positive(m, "length", sc.mesh.length);
+      sc.mesh.structured = m.boolean("structured", false);
     }
     sc.mesh.edge_length = m.required_number("edge_length");
     require_positive(m, "edge_length", sc.mesh.edge_length);
@@ -213,8 +214,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (!(sc.time.dt_safety > 0 && sc.time.dt_safety <= 1))
       m.fail("dt_safety", "must be in (0, 1], got " + std::to_string(sc.time.dt_safety));
     sc.time.allow_unstable_dt = m.boolean("allow_unstable_dt", false);
-    sc.time.steady_residual = m.number("steady_residual", 0);
-    require_non_negative(m, "steady_residual", sc.time.steady_residual);
+    sc.time.steady_tolerance = m.number("steady_tolerance", 0);
+    require_non_negative(m, "steady_tolerance", sc.time.steady_tolerance);
+    if (sc.time.steady_tolerance > 0 && !(sc.damping_alpha > 0))
+      m.fail("steady_tolerance", "needs damping.alpha > 0 (the steady state of an undamped run is never reached)");
     m.finish();
   }
   {

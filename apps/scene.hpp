@@ -23,6 +23,7 @@ struct MeshSpec {
   double radius = 0;       // [m]
   double length = 0;       // [m], capped_cylinder only
   double edge_length = 0;  // target edge length [m]
+  bool structured = false; // capped_cylinder: transfinite (regular) wall mesh
 };
 
 struct FixedSpec {
@@ -41,7 +42,8 @@ struct TimeSpec {
   double dt = 0;                 // time step [s]; 0 = dt_safety * stable bound
   double dt_safety = 0.9;        // fraction of the stable bound used when dt is automatic
   bool allow_unstable_dt = false;
-  double steady_residual = 0;    // stop when |F| / |F_ext| < this (static problems); 0 = off
+  double steady_tolerance = 0;   // static problems: stop when max|v| (2/alpha) < tol max|u|, the
+                                 // estimated remaining change of the damped solution; 0 = off
 };
 
 struct OutputSpec {

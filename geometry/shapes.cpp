@@ -166,7 +166,7 @@ Mesh make_disc(double radius, double edge_length) {
   return mesh;
 }
 
-Mesh make_capped_cylinder(double radius, double length, double edge_length) {
+Mesh make_capped_cylinder(double radius, double length, double edge_length, bool structured_wall) {
   require_positive(radius, "radius", "make_capped_cylinder");
   require_positive(length, "length", "make_capped_cylinder");
   require_positive(edge_length, "edge_length", "make_capped_cylinder");
@@ -177,10 +177,46 @@ Mesh make_capped_cylinder(double radius, double length, double edge_length) {
   detail::GmshSession session("capped_cylinder");
   GmshTriangles g;
   detail::gmsh_call(context, [&] {
-    gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, length, radius);
-    gmsh::model::occ::synchronize();
-    set_uniform_meshing_options(edge_length);
-    gmsh::model::mesh::generate(2);  // surfaces only: the volume stays unmeshed
+    if (!structured_wall) {
+      gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, length, radius);
+      gmsh::model::occ::synchronize();
+      set_uniform_meshing_options(edge_length);
+      gmsh::model::mesh::generate(2);  // surfaces only: the volume stays unmeshed
+      g = collect_triangles();
+      return;
+    }
+    // Built-in kernel: two rims of four quarter arcs, four straight generators, four transfinite
+    // wall patches, two unstructured caps sharing the rim nodes.
+    namespace geo = gmsh::model::geo;
+    const double h = edge_length, r = radius;
+    int centre[2], rim[2][4], arc[2][4];
+    for (int k = 0; k < 2; ++k) {
+      const double z = k * length;
+      centre[k] = geo::addPoint(0, 0, z, h);
+      for (int i = 0; i < 4; ++i)
+        rim[k][i] = geo::addPoint(r * std::cos(0.5 * M_PI * i), r * std::sin(0.5 * M_PI * i), z, h);
+      for (int i = 0; i < 4; ++i) arc[k][i] = geo::addCircleArc(rim[k][i], centre[k], rim[k][(i + 1) % 4]);
+    }
+    int line[4];
+    for (int i = 0; i < 4; ++i) line[i] = geo::addLine(rim[0][i], rim[1][i]);
+    const int n_theta = std::max(2, static_cast<int>(std::ceil(0.5 * M_PI * r / h))) + 1;
+    const int n_z = std::max(1, static_cast<int>(std::ceil(length / h))) + 1;
+    std::vector<int> walls;
+    for (int i = 0; i < 4; ++i) {
+      const int loop = geo::addCurveLoop({arc[0][i], line[(i + 1) % 4], -arc[1][i], -line[i]});
+      walls.push_back(geo::addSurfaceFilling({loop}));
+    }
+    const int bottom = geo::addPlaneSurface({geo::addCurveLoop({arc[0][0], arc[0][1], arc[0][2], arc[0][3]})});
+    const int top = geo::addPlaneSurface({geo::addCurveLoop({arc[1][0], arc[1][1], arc[1][2], arc[1][3]})});
+    (void)bottom;
+    (void)top;
+    for (int k = 0; k < 2; ++k)
+      for (int i = 0; i < 4; ++i) geo::mesh::setTransfiniteCurve(arc[k][i], n_theta);
+    for (int i = 0; i < 4; ++i) geo::mesh::setTransfiniteCurve(line[i], n_z);
+    for (int w : walls) geo::mesh::setTransfiniteSurface(w, "Alternate");
+    geo::synchronize();
+    set_uniform_meshing_options(h);
+    gmsh::model::mesh::generate(2);
     g = collect_triangles();
   });
   Mesh mesh = std::move(g.mesh);

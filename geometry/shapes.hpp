@@ -28,7 +28,12 @@ Mesh make_disc(double radius, double edge_length);
 // "wall", "cap_bottom" (z = 0), "cap_top" (z = L) partition the triangles; "all" holds them all.
 // Requires edge_length <= radius and edge_length <= length. OpenCASCADE kernel (addCylinder),
 // only its boundary surfaces are meshed; the seam and cap rims are shared conforming curves.
-Mesh make_capped_cylinder(double radius, double length, double edge_length);
+// structured_wall: the wall is a transfinite grid (4 patches of n_theta x n_z cells, alternating
+// diagonals) instead of Frontal-Delaunay triangles. A membrane on a faceted curved surface feels
+// the discrete curvature of each node; an irregular wall mesh gives element-stress scatter of a few
+// per cent that does not shrink under refinement, a regular one does not (verification case
+// capped_cylinder measures both).
+Mesh make_capped_cylinder(double radius, double length, double edge_length, bool structured_wall = false);
 
 // Sphere of radius R [m] centred at the origin; outward normals. Groups: element "surface".
 // Requires edge_length <= radius. Built-in kernel: eight octant patches (no degenerate poles).

@@ -47,7 +47,7 @@ CaseResult hencky_case(const CaseContext& ctx) {
   r.data["hencky_s0"] = exact.s0;
   r.data["exact_centre_deflection_m"] = w_exact;
 
-  std::vector<double> divisions = {8, 12, 16, 24, 32};
+  std::vector<double> divisions = {4, 6, 8, 12, 16, 24, 32};
   if (ctx.full) divisions.insert(divisions.end(), {48, 64, 96});
   std::vector<double> h, err;
   std::vector<std::vector<double>> rows;
@@ -62,7 +62,7 @@ CaseResult hencky_case(const CaseContext& ctx) {
                     k ? std::log(err[k - 1] / e) / std::log(h[k - 1] / h[k]) : std::nan(""), double(lv.steps),
                     lv.wall_time});
     if (!ctx.quiet)
-      std::cerr << "  h = a/" << divisions[k] << ": w0 = " << lv.centre_deflection << " m, error " << e << " ("
+      std::cerr << "  h = a/" << int(divisions[k]) << ": w0 = " << lv.centre_deflection << " m, error " << e << " ("
                 << lv.status << ", " << lv.steps << " steps)\n";
     r.at_most("level a/" + std::to_string(int(divisions[k])) + " reached steady state (0 = yes)",
               lv.status == "steady" ? 0.0 : 1.0, 0.0);

@@ -17,7 +17,7 @@ bool stable_at(const CaseContext& ctx, inflate_app::Scene sc, double factor, dou
   sc.time.dt = factor * bound;
   sc.time.allow_unstable_dt = true;
   sc.time.end = steps * sc.time.dt;
-  sc.time.steady_residual = 0;
+  sc.time.steady_tolerance = 0;
   sc.output.vtu = false;
   sc.output.interval = sc.time.end;
   sc.output.history_interval = 20 * sc.time.dt;
