@@ -222,12 +222,13 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         << (sim.non_finite() ? "" : std::to_string(eb.relative_balance_error()))
         << "; dt = " << run.dt << " s, stable bound " << run.dt_bound << " s";
       message = m.str();
-    } else if (sc.time.steady_tolerance > 0 && v.step > 0) {
+    } else if (sc.time.steady_tolerance > 0 && v.step > 0 && !final_step) {
       // Remaining change of a damped relaxation ~ |v| / (alpha/2); three checks in a row so that
       // a turning point of an oscillation does not count.
       steady_checks = vmax * 2.0 / sc.damping_alpha < sc.time.steady_tolerance * umax ? steady_checks + 1 : 0;
       if (steady_checks >= 3) status = "steady";
     }
+    if (final_step || status != "finished") result.final_positions.assign(v.x, v.x + 3 * run.mesh.num_nodes());
   };
 
   for (long s = 0; s <= n_steps; ++s) {
@@ -272,11 +273,13 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   summary["damping_dissipation"] = eb.damping_dissipation;
   summary["energy_balance_error_rel"] = eb.relative_balance_error();
   summary["residual_rel"] = residual;
-  summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, sim.positions().data());
+  if (result.final_positions.empty()) result.final_positions = sim.positions();
+  const std::vector<double>& xf = result.final_positions;
+  summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, xf.data());
   for (const auto& p : probes)
     for (int c = 0; c < 3; ++c)
       summary["displacement_" + p.first + "_" + std::string(1, char('x' + c))] =
-          sim.positions()[3 * p.second + c] - run.mesh.positions[p.second][c];
+          xf[3 * p.second + c] - run.mesh.positions[p.second][c];
   if (options.annotate && result.complete) options.annotate(summary, run, sim);
   write_json_atomically(dir / "summary.json", summary);
   result.summary = summary;

@@ -37,7 +37,8 @@ struct RunResult {
   bool complete = false;
   std::string status;  // "finished", "steady", "diverged"
   nlohmann::json summary;
-  std::unique_ptr<springmass::Simulation> simulation;  // the final state
+  std::unique_ptr<springmass::Simulation> simulation;  // the solver after the run
+  std::vector<double> final_positions;  // #nodes*3 [m]: the last written state (t = time_reached)
 };
 
 RunResult run_springmass(const PreparedRun& run, const std::string& dir, const RunOptions& options = {});

@@ -36,13 +36,13 @@ inline WrinkleState tension_field_stress(const double strain[3], const PlaneStre
     if (energy_density) *energy_density = 0;
     return WrinkleState::slack;
   }
-  // Wrinkled: uniaxial E e1 along the first principal strain direction n1 = (c, s).
-  const double phi = 0.5 * std::atan2(g, ex - ey);
-  const double c = std::cos(phi), s = std::sin(phi);
+  // Wrinkled: uniaxial E e1 along the first principal strain direction n1 = (c, s), with
+  // c^2 = (1 + cos 2phi)/2, s^2 = (1 - cos 2phi)/2, cs = sin 2phi / 2 taken from the strain circle.
   const double s1 = youngs_modulus * e1;
-  stress[0] = s1 * c * c;
-  stress[1] = s1 * s * s;
-  stress[2] = s1 * c * s;
+  const double cos2 = e_rad > 0 ? 0.5 * (ex - ey) / e_rad : 1.0, sin2 = e_rad > 0 ? 0.5 * g / e_rad : 0.0;
+  stress[0] = s1 * 0.5 * (1 + cos2);
+  stress[1] = s1 * 0.5 * (1 - cos2);
+  stress[2] = s1 * 0.5 * sin2;
   if (energy_density) *energy_density = 0.5 * s1 * e1;
   return WrinkleState::wrinkled;
 }

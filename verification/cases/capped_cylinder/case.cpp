@@ -36,7 +36,7 @@ WallStress run_cylinder(const CaseContext& ctx, const inflate_app::Scene& sc, co
     const auto& tri = run.mesh.triangles[e];
     const geometry::Vec3 c =
         (run.mesh.positions[tri[0]] + run.mesh.positions[tri[1]] + run.mesh.positions[tri[2]]) / 3.0;
-    const springmass::ElementState s = sim.membrane().element_state(sim.positions().data(), e);
+    const springmass::ElementState s = sim.membrane().element_state(res.final_positions.data(), e);
     const auto S = springmass::local_to_global(sim.membrane().frames()[e], s.stress, false);
     const geometry::Vec3 th = geometry::Vec3(-c.y(), c.x(), 0).normalized();
     double s_hoop = 0;

@@ -28,10 +28,10 @@ HenckyLevel run_hencky_level(const CaseContext& ctx, const inflate_app::Scene& b
   lv.wall_time = res.summary.value("wall_time_s", 0.0);
   lv.status = res.status;
   const int c = run.mesh.node_groups.at("centre").front();
-  lv.centre_deflection = res.simulation->positions()[3 * c + 2] - run.mesh.positions[c].z();
+  lv.centre_deflection = res.final_positions[3 * c + 2] - run.mesh.positions[c].z();
   for (int i = 0; i < run.mesh.num_nodes(); ++i) {
     lv.radius.push_back(std::hypot(run.mesh.positions[i].x(), run.mesh.positions[i].y()));
-    lv.deflection.push_back(res.simulation->positions()[3 * i + 2] - run.mesh.positions[i].z());
+    lv.deflection.push_back(res.final_positions[3 * i + 2] - run.mesh.positions[i].z());
   }
   return lv;
 }

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# The command-line contract: exit codes 0/1/2, messages that name the file and the key, no output
+# directory for bad input, outputs read back by independent readers.
+# Usage: INFLATE=path/to/inflate PYTHON=/usr/bin/python3 test_cli.sh WORKDIR
+set -u
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$1"
+rm -rf "$work" && mkdir -p "$work"
+passed=0
+failed=0
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+
+# expect_bad NAME EDIT KEY: the edited scene exits 2, the message names file and key, no DIR.
+expect_bad() {
+  local name="$1" edit="$2" key="$3"
+  local scene="$work/$name.json"
+  "$PYTHON" "$here/make_bad_scene.py" "$here/scenes/base.json" "$scene" "$edit"
+  "$INFLATE" run "$scene" -o "$work/out_$name" --quiet 2>"$work/$name.err"
+  local rc=$?
+  if [ $rc -ne 2 ]; then bad "$name: exit code $rc, expected 2"; return; fi
+  if ! grep -q "$name.json" "$work/$name.err"; then bad "$name: message does not name the file: $(cat "$work/$name.err")"; return; fi
+  if ! grep -q -- "$key" "$work/$name.err"; then bad "$name: message does not name $key: $(cat "$work/$name.err")"; return; fi
+  if [ -e "$work/out_$name" ]; then bad "$name: output directory was created for bad input"; return; fi
+  ok
+}
+
+expect_bad unknown_key        's["material"]["youngs_modulos"] = 1e8' "material.youngs_modulos: unknown key"
+expect_bad unknown_top_key    's["solvr"] = {}' "solvr: unknown key"
+expect_bad wrong_type         's["material"]["thickness"] = "thin"' "material.thickness: must be a number"
+expect_bad missing_required   'del s["material"]["density"]' "material.density: is required"
+expect_bad missing_section    'del s["time"]' "time: is required"
+expect_bad negative_E         's["material"]["youngs_modulus"] = -1' "material.youngs_modulus"
+expect_bad zero_thickness     's["material"]["thickness"] = 0' "material.thickness"
+expect_bad nu_too_large       's["material"]["poisson_ratio"] = 0.5' "material.poisson_ratio"
+expect_bad nu_too_small       's["material"]["poisson_ratio"] = -1.2' "material.poisson_ratio"
+expect_bad zero_density       's["material"]["density"] = 0' "material.density"
+expect_bad zero_mesh_size     's["mesh"]["edge_length"] = 0' "mesh.edge_length"
+expect_bad negative_mesh_size 's["mesh"]["edge_length"] = -0.01' "mesh.edge_length"
+expect_bad zero_end_time      's["time"]["end"] = 0' "time.end"
+expect_bad unstable_dt        's["time"]["dt"] = 1e-3' "time.dt"
+expect_bad unknown_group      's["boundary"]["fixed"][0]["group"] = "edge"' "boundary.fixed.group"
+expect_bad bad_components     's["boundary"]["fixed"][0]["components"] = "xw"' "boundary.fixed\[0\].components"
+expect_bad bad_shape          's["mesh"]["shape"] = "cube"' "mesh.shape"
+expect_bad bad_strain         's["membrane"] = {"strain": "hencky"}' "membrane.strain"
+"$INFLATE" run "$work/missing.json" -o "$work/out_missing" --quiet 2>"$work/missing.err"
+if [ $? -eq 2 ] && grep -q "missing.json" "$work/missing.err" && [ ! -e "$work/out_missing" ]; then ok; else bad "missing scene file"; fi
+printf '{"mesh": ' > "$work/broken.json"
+"$INFLATE" run "$work/broken.json" -o "$work/out_broken" --quiet 2>"$work/broken.err"
+if [ $? -eq 2 ] && grep -q "not valid JSON" "$work/broken.err"; then ok; else bad "broken JSON: $(cat "$work/broken.err")"; fi
+
+# A diverging run: exit 1, outputs kept, summary marked incomplete with a diagnostic.
+"$PYTHON" "$here/make_bad_scene.py" "$here/scenes/base.json" "$work/diverge.json" \
+  's["time"]["dt"] = 1e-4; s["time"]["allow_unstable_dt"] = True; s["time"]["end"] = 0.05'
+"$INFLATE" run "$work/diverge.json" -o "$work/out_diverge" --quiet 2>"$work/diverge.err"
+rc=$?
+if [ $rc -eq 1 ] && "$PYTHON" -c "
+import json, sys
+s = json.load(open('$work/out_diverge/summary.json'))
+assert s['complete'] is False and s['status'] == 'diverged' and 'diverged at t' in s['message'], s
+assert s['states_written'] >= 1
+" && grep -q "diverged" "$work/diverge.err" && [ -s "$work/out_diverge/history.csv" ]; then ok; else bad "diverging run: rc=$rc $(cat "$work/diverge.err")"; fi
+
+# A good run, read back by meshio.
+"$INFLATE" run "$here/scenes/base.json" -o "$work/out_good" 2>"$work/good.err"
+rc=$?
+if [ $rc -eq 0 ] && grep -q "inflate run] finished" "$work/good.err" && "$PYTHON" "$here/check_outputs.py" "$work/out_good"; then ok; else bad "good run: rc=$rc"; fi
+
+# Help and the case list.
+if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi
+list=$("$INFLATE" verify --list)
+for id in hencky capped_cylinder timestep_stability; do
+  if echo "$list" | grep -q "^$id"; then ok; else bad "verify --list lacks $id"; fi
+done
+"$INFLATE" verify no_such_case -o "$work/v" --quiet 2>"$work/v.err"
+if [ $? -eq 2 ] && grep -q "no_such_case" "$work/v.err"; then ok; else bad "unknown case id"; fi
+
+echo "cli: $passed passed, $failed failed"
+[ $failed -eq 0 ]
