@@ -25,6 +25,13 @@ find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_package(CGAL REQUIRED)  # exact triangle-triangle intersection of folded meshes
+# dxflib ships no CMake config on Debian.
+find_path(DXFLIB_INCLUDE_DIR dl_dxf.h PATH_SUFFIXES dxflib REQUIRED)
+find_library(DXFLIB_LIBRARY dxflib REQUIRED)
+add_library(dxflib_api INTERFACE)
+target_include_directories(dxflib_api SYSTEM INTERFACE ${DXFLIB_INCLUDE_DIR})
+target_link_libraries(dxflib_api INTERFACE ${DXFLIB_LIBRARY})
 # gmsh ships no CMake config on Debian.
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)

@@ -34,7 +34,9 @@ CaseResult timestep_stability_case(const CaseContext& ctx) {
   CaseResult r;
   inflate_app::Scene sc = inflate_app::load_scene(ctx.source_case_dir("hencky") + "/scene.json");
   sc.mesh.edge_length = sc.mesh.radius / (ctx.full ? 24 : 12);
-  const double bound = inflate_app::prepare_run(sc).dt_bound;
+  const inflate_app::PreparedRun probe = inflate_app::prepare_run(sc);
+  const double bound = probe.dt_bound;
+  const double lmin_cl = springmass::characteristic_time_step(probe.mesh, sc.membrane.material) / bound;
   const int steps = ctx.full ? 6000 : 3000;
   std::vector<std::vector<double>> rows;
   double lo = 0, hi = 0;
@@ -59,12 +61,13 @@ CaseResult timestep_stability_case(const CaseContext& ctx) {
   write_csv(ctx.out_dir + "/sweep.csv", {"dt_over_bound", "stable"}, rows);
   r.data["dt_bound_s"] = bound;
   r.data["critical_over_bound"] = critical;
+  r.data["lmin_over_cL_over_bound"] = lmin_cl;
   r.data["steps_per_trial"] = steps;
   if (!ctx.quiet) std::cerr << "  observed critical dt = " << critical << " x bound\n";
   r.at_least("stable at 0.9 x bound (1 = yes)", stable_09 ? 1.0 : 0.0, 1.0);
   r.at_least("observed critical dt / bound (bound is safe)", critical, 1.0);
   r.at_most("observed critical dt / bound (bound is not wasteful)", critical, 3.0);
-  make_figure(r, ctx, "stability_sweep.py", {ctx.out_dir + "/sweep.csv", std::to_string(critical)},
+  make_figure(r, ctx, "stability_sweep.py", {ctx.out_dir + "/sweep.csv", std::to_string(critical), std::to_string(lmin_cl)},
               "timestep_sweep.png");
   return r;
 }
