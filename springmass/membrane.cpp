@@ -26,6 +26,16 @@ inline void sym_mul(const std::array<double, 6>& k, const double* v, double* r) 
   r[2] = k[4] * v[0] + k[5] * v[1] + k[2] * v[2];
 }
 
+// Current edge vectors d_k = x_{k+1} - x_k of a triangle; x: #nodes*3 [m].
+inline void edge_vectors(const std::array<int, 3>& n, const double* x, double (*d)[3]) {
+  const double* x0 = x + 3 * n[0];
+  const double* x1 = x + 3 * n[1];
+  const double* x2 = x + 3 * n[2];
+  sub(x1, x0, d[0]);
+  sub(x2, x1, d[1]);
+  sub(x0, x2, d[2]);
+}
+
 // Scatter the three edge forces c_k d_k (edge k from node k to node k+1) to the nodes.
 inline void scatter(const std::array<int, 3>& n, const double* c, const double (*d)[3], double* f) {
   for (int a = 0; a < 3; ++a) {
@@ -126,13 +136,8 @@ Membrane::Membrane(const geometry::Mesh& mesh, const MembraneModel& model)
 template <StrainMeasure S>
 void Membrane::add_forces_elastic(const double* x, double* f) const {
   for (const ElementHot& h : hot_) {
-    const double* x0 = x + 3 * h.nodes[0];
-    const double* x1 = x + 3 * h.nodes[1];
-    const double* x2 = x + 3 * h.nodes[2];
     double d[3][3];
-    sub(x1, x0, d[0]);
-    sub(x2, x1, d[1]);
-    sub(x0, x2, d[2]);
+    edge_vectors(h.nodes, x, d);
     double e[3], c[3];
     if constexpr (S == StrainMeasure::green) {
       for (int k = 0; k < 3; ++k) e[k] = dot(d[k], d[k]) - h.rest[k];  // l^2 - L^2
@@ -158,13 +163,8 @@ void Membrane::add_forces_tension_field(const double* x, double* f) const {
   for (std::size_t el = 0; el < hot_.size(); ++el) {
     const ElementHot& h = hot_[el];
     const ElementFrame& fr = frames_[el];
-    const double* x0 = x + 3 * h.nodes[0];
-    const double* x1 = x + 3 * h.nodes[1];
-    const double* x2 = x + 3 * h.nodes[2];
     double d[3][3];
-    sub(x1, x0, d[0]);
-    sub(x2, x1, d[1]);
-    sub(x0, x2, d[2]);
+    edge_vectors(h.nodes, x, d);
     double q[3], l[3], e[3];
     for (int k = 0; k < 3; ++k) {
       q[k] = dot(d[k], d[k]);
