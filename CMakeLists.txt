@@ -50,6 +50,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 enable_testing()
 
 add_subdirectory(geometry)
+add_subdirectory(gas)
 add_subdirectory(springmass)
 add_subdirectory(apps)
 add_subdirectory(verification)

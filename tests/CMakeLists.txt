@@ -16,6 +16,7 @@ function(inflate_unit_test folder)
 endfunction()
 
 inflate_unit_test(geometry geometry)
+inflate_unit_test(gas gas)
 inflate_unit_test(springmass springmass geometry)
 inflate_unit_test(apps inflate_driver)
 

@@ -1,0 +1,82 @@
+#pragma once
+// Integrators for the gas model behind one interface: GSL gsl_odeiv2 (rk2, rk4, rkf45, rkck,
+// rk8pd, msadams, msbdf) and SUNDIALS (CVODE BDF and Adams, ARKODE ERK). Fixed step (explicit
+// Runge-Kutta only) or adaptive. Events (Velcro openings, closure deployments; GasModel::events)
+// are located — root finding in SUNDIALS, bracketing plus bisection for GSL — and the integrator
+// restarts at each, so that no step straddles a kink of the right-hand side.
+
+#include "gas/network.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gas {
+
+struct IntegratorSettings {
+  std::string name = "cvode_bdf";  // see integrator_names()
+  double rtol = 1e-8;              // relative tolerance (adaptive)
+  double atol = 1e-10;             // absolute tolerance on the scaled state (adaptive)
+  double fixed_step = 0;           // > 0: fixed step [s] (rk2 rk4 rkf45 rkck rk8pd arkode_erk)
+  double initial_step = 1e-6;      // first step of adaptive methods [s]
+  long max_steps = 20000000;       // per run
+};
+
+const std::vector<std::string>& integrator_names();
+
+struct Counters {
+  long rhs = 0;       // right-hand-side evaluations (our own count, including event location)
+  long jacobian = 0;  // Jacobian evaluations
+  long steps = 0;     // accepted internal steps
+};
+
+struct EventRecord {
+  int event = -1;
+  std::string name;
+  double time = 0;  // [s]
+};
+
+// An integrator that failed (GSL_ENOPROG, CV_TOO_MUCH_WORK, ...): names the integrator, the time
+// and the state.
+class IntegrationFailure : public std::runtime_error {
+ public:
+  IntegrationFailure(const std::string& integrator, double t, const std::string& what)
+      : std::runtime_error(integrator + " failed at t = " + std::to_string(t) + " s: " + what), time(t) {}
+  double time;
+};
+
+class Integrator {
+ public:
+  static std::unique_ptr<Integrator> create(GasModel& model, const IntegratorSettings& settings);
+  virtual ~Integrator() = default;
+
+  // (Re)starts at (t, y); y has model.size() scaled entries.
+  void reset(double t, const double* y);
+  // Advances to exactly t_target, locating and recording events on the way.
+  void advance_to(double t_target);
+
+  double time() const { return t_; }
+  const std::vector<double>& state() const { return y_; }
+  Counters counters() const;
+  const std::vector<EventRecord>& events() const { return events_; }
+  const std::string& name() const { return settings_.name; }
+
+ protected:
+  Integrator(GasModel& model, const IntegratorSettings& settings);
+  // Integrate from (t_, y_) toward t_target; stop at the first event root if one comes first.
+  // Returns the event index or -1; updates t_, y_.
+  virtual int step_toward(double t_target) = 0;
+  virtual void restart() = 0;  // re-initialise at (t_, y_)
+  std::string state_text() const;
+
+  GasModel& model_;
+  IntegratorSettings settings_;
+  double t_ = 0;
+  std::vector<double> y_;
+  std::vector<EventRecord> events_;
+  long steps_ = 0;
+  long rhs0_ = 0, jac0_ = 0;
+};
+
+}  // namespace gas
