@@ -1,6 +1,7 @@
 // inflate: the command-line program (design.md "The program").
 // Exit codes: 0 success, 1 a run that failed (diverged, criterion missed), 2 bad input.
 
+#include "apps/gas_driver.hpp"
 #include "apps/run_driver.hpp"
 #include "apps/scene.hpp"
 #include "verification/case.hpp"
@@ -8,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -44,6 +46,14 @@ int main(int argc, char** argv) {
   run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
   run->add_flag("--quiet", quiet, "no progress on stderr");
 
+  std::string integrator;
+  auto* gas_cmd = app.add_subcommand("gas", "the gas model alone: gas.csv, summary.json, pressures.png");
+  gas_cmd->add_option("scene", scene_path, "scene file (JSON) with a gas section")->required();
+  gas_cmd->add_option("-o,--output", out_dir, "output directory")->required();
+  gas_cmd->add_option("--integrator", integrator, "override integrator.name (rk2 rk4 rkf45 rkck rk8pd msadams msbdf "
+                                                  "cvode_bdf cvode_adams arkode_erk)");
+  gas_cmd->add_flag("--quiet", quiet, "no progress on stderr");
+
   std::vector<std::string> cases;
   std::string verify_dir = "verification_results";
   bool full = false, list = false;
@@ -76,6 +86,24 @@ int main(int argc, char** argv) {
       if (!result.complete) {
         std::cerr << "inflate run: " << result.summary.value("message", std::string("run failed"))
                   << "; outputs so far kept in " << out_dir << " (summary.json: complete = false)\n";
+        return 1;
+      }
+      return 0;
+    }
+    if (*gas_cmd) {
+      inflate_app::GasScene scene = inflate_app::load_gas_scene(scene_path);
+      if (!integrator.empty()) {
+        const auto& names = gas::integrator_names();
+        if (std::find(names.begin(), names.end(), integrator) == names.end())
+          throw inflate_app::SceneError("--integrator", "", "\"" + integrator + "\" is not an integrator");
+        if (scene.integrator.fixed_step > 0 &&
+            (integrator == "msadams" || integrator == "msbdf" || integrator.rfind("cvode", 0) == 0))
+          throw inflate_app::SceneError(scene_path, "integrator.fixed_step", integrator + " is adaptive only");
+        scene.integrator.name = integrator;
+      }
+      const auto result = inflate_app::run_gas(scene, out_dir, quiet);
+      if (!result.complete) {
+        std::cerr << "inflate gas: " << result.trajectory.failure << "; outputs so far kept in " << out_dir << "\n";
         return 1;
       }
       return 0;

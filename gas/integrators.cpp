@@ -355,3 +355,34 @@ std::unique_ptr<Integrator> Integrator::create(GasModel& model, const Integrator
 }
 
 }  // namespace gas
+
+#include <chrono>
+
+namespace gas {
+
+Trajectory integrate(GasModel& model, const IntegratorSettings& settings, const std::vector<double>& times,
+                     const std::vector<double>* y0) {
+  Trajectory tr;
+  auto integ = Integrator::create(model, settings);
+  const std::vector<double> y_init = y0 ? *y0 : model.initial_state();
+  const auto w0 = std::chrono::steady_clock::now();
+  integ->reset(times.front(), y_init.data());
+  tr.t.push_back(times.front());
+  tr.y.push_back(y_init);
+  try {
+    for (std::size_t i = 1; i < times.size(); ++i) {
+      integ->advance_to(times[i]);
+      tr.t.push_back(integ->time());
+      tr.y.push_back(integ->state());
+    }
+  } catch (const IntegrationFailure& e) {
+    tr.complete = false;
+    tr.failure = e.what();
+  }
+  tr.events = integ->events();
+  tr.counters = integ->counters();
+  tr.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  return tr;
+}
+
+}  // namespace gas

@@ -80,3 +80,24 @@ class Integrator {
 };
 
 }  // namespace gas
+
+namespace gas {
+
+// A whole run: the state at each output time (the first is t0), the events and the cost.
+struct Trajectory {
+  std::vector<double> t;
+  std::vector<std::vector<double>> y;  // scaled states
+  std::vector<EventRecord> events;
+  Counters counters;
+  double wall_time_s = 0;
+  bool complete = true;
+  std::string failure;  // the integrator's diagnostic when !complete
+};
+
+// Integrates from the model's initial state (or y0 if given) over the increasing output times.
+// A failing integrator ends the trajectory early (complete = false, failure set) rather than
+// throwing, so that what was computed is kept.
+Trajectory integrate(GasModel& model, const IntegratorSettings& settings, const std::vector<double>& times,
+                     const std::vector<double>* y0 = nullptr);
+
+}  // namespace gas

@@ -1,0 +1,29 @@
+#pragma once
+// Gas-only scenes (`inflate gas`) and the "gas" / "integrator" sections that coupled scenes share.
+
+#include "apps/scene.hpp"
+#include "gas/integrators.hpp"
+#include "gas/network.hpp"
+
+#include <string>
+
+namespace inflate_app {
+
+class Section;
+
+struct GasScene {
+  std::string file, name;
+  gas::NetworkSpec network;
+  gas::IntegratorSettings integrator;
+  double end = 0;              // [s]
+  double output_interval = 0;  // [s]; 0 = end / 200
+};
+
+GasScene load_gas_scene(const std::string& path);                      // throws SceneError
+GasScene parse_gas_scene(const std::string& text, const std::string& file);
+
+// The "gas" section -> a validated network (errors name "gas.<key>").
+gas::NetworkSpec parse_gas_section(Section& s);
+gas::IntegratorSettings parse_integrator_section(Section& s);
+
+}  // namespace inflate_app
