@@ -39,6 +39,7 @@ Counters Integrator::counters() const {
 }
 
 void Integrator::reset(double t, const double* y) {
+  model_.arm_all_events();
   t_ = t;
   std::copy(y, y + model_.size(), y_.begin());
   restart();
@@ -60,6 +61,7 @@ void Integrator::advance_to(double t_target) {
     const int e = step_toward(t_target);
     if (e >= 0) {
       events_.push_back({e, model_.event_name(e), t_});
+      model_.disarm_event(e);
       restart();
       if (++guard > 10000) throw IntegrationFailure(settings_.name, t_, "events repeat without progress");
     }
@@ -124,7 +126,7 @@ class GslIntegrator : public Integrator {
     int status;
     if (settings_.fixed_step > 0) {
       const double h = std::min(settings_.fixed_step, t_target - t_);
-      status = gsl_odeiv2_evolve_apply_fixed_step(driver_->e, driver_->c, driver_->s, &sys_, &t_, h, y_.data());
+      status = gsl_odeiv2_evolve_apply_fixed_step(driver_->e, nullptr, driver_->s, &sys_, &t_, h, y_.data());
       if (t_target - t_ < 1e-12 * std::max(1.0, std::abs(t_target))) t_ = t_target;
     } else {
       status = gsl_odeiv2_evolve_apply(driver_->e, driver_->c, driver_->s, &sys_, &t_, t_target, &driver_->h,
@@ -220,6 +222,9 @@ int sun_jac(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* p, N_Vector, N_
   return 0;
 }
 
+// SUNDIALS' own messages are silenced: failures are reported by IntegrationFailure.
+void sun_silent(int, const char*, const char*, char*, void*) {}
+
 int sun_events(realtype t, N_Vector y, realtype* g, void* p) {
   static_cast<GasModel*>(p)->events(t, N_VGetArrayPointer(y), g);
   return 0;
@@ -237,6 +242,7 @@ class SundialsIntegrator : public Integrator {
     if (erk_) {
       mem_ = ERKStepCreate(sun_rhs, 0.0, y_vec_, ctx_);
       ERKStepSetUserData(mem_, &model);
+      ERKStepSetErrHandlerFn(mem_, sun_silent, nullptr);
       ERKStepSStolerances(mem_, s.rtol, s.atol);
       ERKStepSetMaxNumSteps(mem_, s.max_steps);
       ERKStepSetInitStep(mem_, s.initial_step);
@@ -250,6 +256,7 @@ class SundialsIntegrator : public Integrator {
       mem_ = CVodeCreate(s.name == "cvode_adams" ? CV_ADAMS : CV_BDF, ctx_);
       CVodeInit(mem_, sun_rhs, 0.0, y_vec_);
       CVodeSetUserData(mem_, &model);
+      CVodeSetErrHandlerFn(mem_, sun_silent, nullptr);
       CVodeSStolerances(mem_, s.rtol, s.atol);
       CVodeSetMaxNumSteps(mem_, s.max_steps);
       CVodeSetInitStep(mem_, s.initial_step);

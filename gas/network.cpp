@@ -176,6 +176,7 @@ GasModel::GasModel(NetworkSpec spec) : spec_(std::move(spec)) {
     if (spec_.connections[i].velcro) event_kind_.push_back({0, static_cast<int>(i)});
   for (int j = 0; j < n_; ++j)
     if (spec_.compartments[j].mode == VolumeMode::closure) event_kind_.push_back({1, j});
+  armed_.assign(event_kind_.size(), 1);
 }
 
 std::vector<double> GasModel::initial_state() const {
@@ -380,7 +381,9 @@ void GasModel::events(double t, const double* y, double* g) const {
   volumes(t, m.data(), U.data(), P.data(), V.data(), rigid_now);
   for (std::size_t e = 0; e < event_kind_.size(); ++e) {
     const auto [kind, idx] = event_kind_[e];
-    if (kind == 0) {
+    if (!armed_[e]) {
+      g[e] = 1.0;
+    } else if (kind == 0) {
       const auto& c = spec_.connections[idx];
       const int o = c.opened_by < 0 ? c.a : c.opened_by;
       g[e] = V[o] / spec_.compartments[o].deployed_volume - c.ratio;

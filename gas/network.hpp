@@ -98,6 +98,10 @@ class GasModel {
   int num_events() const { return static_cast<int>(event_kind_.size()); }
   void events(double t, const double* y, double* g) const;
   std::string event_name(int e) const;
+  // Each event is located once: after it fires it is disarmed (g = +1), so that the asymptotic
+  // approach of a compartment to V* (numerical noise around g = 0) does not fire it again.
+  void disarm_event(int e) const { armed_.at(e) = 0; }
+  void arm_all_events() const { armed_.assign(event_kind_.size(), 1); }
 
   GasState evaluate(double t, const double* y) const;
 
@@ -123,6 +127,7 @@ class GasModel {
   std::vector<double> m_ref_, u_ref_;
   std::vector<double> struct_v_, struct_vdot_;
   std::vector<std::pair<int, int>> event_kind_;  // (0 = velcro connection, 1 = deployment), index
+  mutable std::vector<char> armed_;
 };
 
 double schedule_value(const std::vector<std::pair<double, double>>& s, double t);

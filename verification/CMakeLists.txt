@@ -2,12 +2,13 @@
 file(GLOB case_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*/case.cpp)
 add_library(verification STATIC runner.cpp cases.cpp exact/hencky.cpp ${case_sources})
 target_include_directories(verification PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(verification PUBLIC inflate_driver nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
+target_link_libraries(verification PUBLIC inflate_driver gas nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
 target_compile_definitions(verification PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 INFLATE_PYTHON="${INFLATE_PYTHON}")
 
 # Each case at CI resolution is a ctest under the label "verification".
-foreach(id hencky capped_cylinder timestep_stability)
+foreach(id hencky capped_cylinder timestep_stability
+           gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber)
   add_test(NAME verify_${id}
            COMMAND inflate verify ${id} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
   set_tests_properties(verify_${id} PROPERTIES LABELS verification)

@@ -69,5 +69,9 @@ std::string source_dir();
 // log(error) against log(h).
 std::vector<double> observed_orders(const std::vector<double>& h, const std::vector<double>& err);
 double fitted_order(const std::vector<double>& h, const std::vector<double>& err);
+// Order p of err = C h^p (1 + D h): least squares of log err on (1, log h, h); needs >= 4 levels.
+// For high-order methods whose asymptotic range lies below round-off, the next-order term D h is
+// fitted instead of ignored.
+double fitted_order_with_correction(const std::vector<double>& h, const std::vector<double>& err);
 
 }  // namespace verification

@@ -6,12 +6,28 @@ namespace verification {
 CaseResult hencky_case(const CaseContext&);
 CaseResult capped_cylinder_case(const CaseContext&);
 CaseResult timestep_stability_case(const CaseContext&);
+CaseResult gas_blowdown_case(const CaseContext&);
+CaseResult gas_filling_case(const CaseContext&);
+CaseResult gas_conservation_case(const CaseContext&);
+CaseResult gas_orders_case(const CaseContext&);
+CaseResult gas_integrators_agree_case(const CaseContext&);
+CaseResult gas_cost_accuracy_case(const CaseContext&);
+CaseResult gas_stiff_case(const CaseContext&);
+CaseResult gas_two_chamber_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
       {"hencky", "clamped disc under pressure vs Hencky's exact solution (mesh convergence)", hencky_case},
       {"capped_cylinder", "closed cylinder under pressure vs p r / t and p r / 2t", capped_cylinder_case},
       {"timestep_stability", "time-step sweep on the Hencky disc vs the stable bound", timestep_stability_case},
+      {"gas_blowdown", "choked blow-down of a rigid tank vs the closed form", gas_blowdown_case},
+      {"gas_filling", "adiabatic filling of an evacuated tank: T -> k T_s", gas_filling_case},
+      {"gas_conservation", "closed network conserves mass and energy (every integrator)", gas_conservation_case},
+      {"gas_orders", "observed order of the fixed-step explicit methods", gas_orders_case},
+      {"gas_integrators_agree", "all integrators agree on the two-chamber case", gas_integrators_agree_case},
+      {"gas_cost_accuracy", "error vs RHS evaluations and wall time, per integrator", gas_cost_accuracy_case},
+      {"gas_stiff", "stiff chain: explicit methods vs BDF", gas_stiff_case},
+      {"gas_two_chamber", "paper Fig 12 set-up: opening at 0.9 s, 35 kPa (calibrated inlet)", gas_two_chamber_case},
   };
   return cases;
 }

@@ -86,6 +86,27 @@ double fitted_order(const std::vector<double>& h, const std::vector<double>& err
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+double fitted_order_with_correction(const std::vector<double>& h, const std::vector<double>& err) {
+  // Normal equations of the 3-parameter linear least-squares problem.
+  double A[3][3] = {}, b[3] = {};
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double row[3] = {1.0, std::log(h[i]), h[i]}, y = std::log(err[i]);
+    for (int r = 0; r < 3; ++r) {
+      b[r] += row[r] * y;
+      for (int c = 0; c < 3; ++c) A[r][c] += row[r] * row[c];
+    }
+  }
+  // Cramer's rule for the second unknown.
+  auto det = [](double m[3][3]) {
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+           m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  };
+  double M[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) M[r][c] = c == 1 ? b[r] : A[r][c];
+  return det(M) / det(A);
+}
+
 namespace {
 
 nlohmann::json to_json(const CaseResult& r) {
