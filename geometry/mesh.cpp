@@ -227,4 +227,85 @@ void orient_outward(Mesh& mesh) {
   }
 }
 
+namespace {
+
+void check_compartment(const Mesh& mesh, const Compartment& c, const char* function) {
+  if (c.triangles.size() != c.sign.size())
+    throw std::invalid_argument(std::string(function) + ": compartment has " +
+                                std::to_string(c.triangles.size()) + " triangles but " +
+                                std::to_string(c.sign.size()) + " signs");
+  for (std::size_t k = 0; k < c.triangles.size(); ++k) {
+    check_triangle(mesh, c.triangles[k]);
+    if (c.sign[k] != 1 && c.sign[k] != -1)
+      throw std::invalid_argument(std::string(function) + ": compartment sign " +
+                                  std::to_string(c.sign[k]) + " of triangle " +
+                                  std::to_string(c.triangles[k]) + " is not +1 or -1");
+  }
+}
+
+}  // namespace
+
+double compartment_volume(const Mesh& mesh, const Compartment& compartment, const double* x) {
+  check_compartment(mesh, compartment, "compartment_volume");
+  if (x == nullptr && !compartment.triangles.empty())
+    throw std::invalid_argument("compartment_volume: x is null");
+  double v = 0.0;
+  for (std::size_t k = 0; k < compartment.triangles.size(); ++k) {
+    const auto& tri = mesh.triangles[compartment.triangles[k]];
+    const Eigen::Map<const Vec3> x0(x + 3 * static_cast<std::size_t>(tri[0]));
+    const Eigen::Map<const Vec3> x1(x + 3 * static_cast<std::size_t>(tri[1]));
+    const Eigen::Map<const Vec3> x2(x + 3 * static_cast<std::size_t>(tri[2]));
+    v += compartment.sign[k] * x0.dot(x1.cross(x2));
+  }
+  return v / 6.0;
+}
+
+double compartment_volume(const Mesh& mesh, const Compartment& compartment,
+                          const std::vector<Vec3>& positions) {
+  if (static_cast<int>(positions.size()) != mesh.num_nodes())
+    throw std::invalid_argument("compartment_volume: positions has " +
+                                std::to_string(positions.size()) + " nodes, the mesh " +
+                                std::to_string(mesh.num_nodes()));
+  return compartment_volume(mesh, compartment, positions.empty() ? nullptr : positions[0].data());
+}
+
+std::vector<std::array<int, 3>> oriented_triangles(const Mesh& mesh, const Compartment& compartment) {
+  check_compartment(mesh, compartment, "oriented_triangles");
+  std::vector<std::array<int, 3>> out;
+  out.reserve(compartment.triangles.size());
+  for (std::size_t k = 0; k < compartment.triangles.size(); ++k) {
+    auto tri = mesh.triangles[compartment.triangles[k]];
+    if (compartment.sign[k] < 0) std::swap(tri[1], tri[2]);
+    out.push_back(tri);
+  }
+  return out;
+}
+
+Compartment make_compartment(const Mesh& mesh, std::vector<int> triangles) {
+  if (triangles.empty()) throw std::invalid_argument("make_compartment: triangles is empty");
+  std::sort(triangles.begin(), triangles.end());
+  triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
+  Mesh surface;
+  surface.positions = mesh.positions;
+  surface.triangles.reserve(triangles.size());
+  for (int t : triangles) {
+    check_triangle(mesh, t);
+    surface.triangles.push_back(mesh.triangles[t]);
+  }
+  if (!boundary_edges(surface).empty())
+    throw std::runtime_error("make_compartment: the " + std::to_string(triangles.size()) +
+                             " triangles do not form a closed surface (" +
+                             std::to_string(boundary_edges(surface).size()) + " boundary edges)");
+  orient_outward(surface);  // throws for non-manifold or non-orientable surfaces
+  Compartment c;
+  c.triangles = triangles;
+  c.sign.reserve(triangles.size());
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    const auto& a = mesh.triangles[triangles[k]];
+    const auto& b = surface.triangles[k];
+    c.sign.push_back(has_directed_edge(b, a[0], a[1]) ? 1 : -1);
+  }
+  return c;
+}
+
 }  // namespace geometry

@@ -13,6 +13,15 @@ namespace geometry {
 
 using Vec3 = Eigen::Vector3d;
 
+// A gas compartment: the triangles of Mesh::triangles bounding one closed volume, each with a sign
+// (+1 or -1) such that the triangles with their node order reversed where sign = -1 form a closed
+// surface with outward normals. Compartment volume = (1/6) sum_t sign_t x0.(x1 x x2). A bulkhead
+// triangle belongs to the two compartments it separates, with opposite signs.
+struct Compartment {
+  std::vector<int> triangles;  // triangle indices into Mesh::triangles (sorted, unique)
+  std::vector<int> sign;       // same size as triangles; +1 or -1
+};
+
 struct Mesh {
   std::vector<Vec3> positions;               // #nodes reference positions [m]
   std::vector<std::array<int, 3>> triangles;  // #triangles node indices; (x1-x0)x(x2-x0) points
@@ -24,6 +33,8 @@ struct Mesh {
   // Named boundary curves as edge lists (written as physical curves in .msh); the node group of
   // the same name holds exactly their nodes.
   std::map<std::string, std::vector<std::array<int, 2>>> boundary_curves;
+  // Named gas compartments ("c0", "c1", ...) of closed (possibly multi-chamber) bodies.
+  std::map<std::string, Compartment> compartments;
 
   int num_nodes() const { return static_cast<int>(positions.size()); }
   int num_triangles() const { return static_cast<int>(triangles.size()); }
@@ -59,5 +70,22 @@ std::vector<int> edge_nodes(const std::vector<std::array<int, 2>>& edges);
 // outward normals. Flipping swaps triangle nodes 1 and 2 (element groups stay valid).
 // Throws std::runtime_error for non-manifold edges (> 2 triangles) or non-orientable surfaces.
 void orient_outward(Mesh& mesh);
+
+// Volume of a compartment [m^3] at the given node positions (#nodes, the mesh's node count):
+// (1/6) sum_t sign_t x0.(x1 x x2). Throws std::invalid_argument if the sizes of triangles and sign
+// differ, a sign is not +-1, an index is out of range or positions.size() != mesh.num_nodes().
+double compartment_volume(const Mesh& mesh, const Compartment& compartment,
+                          const std::vector<Vec3>& positions);
+// Same with x = #nodes*3 coordinates [m] (node i at x[3i], x[3i+1], x[3i+2]).
+double compartment_volume(const Mesh& mesh, const Compartment& compartment, const double* x);
+// The compartment's triangles with the signs applied (node order reversed where sign = -1), in
+// the order of compartment.triangles: a closed surface with outward normals.
+std::vector<std::array<int, 3>> oriented_triangles(const Mesh& mesh, const Compartment& compartment);
+// Builds the compartment bounded by the given triangles (a closed, manifold surface: each edge
+// used by exactly two of them): orients that surface outward (as orient_outward does, on a copy)
+// and records, per triangle, +1 if mesh.triangles already has that orientation and -1 otherwise.
+// mesh is not modified. Throws std::invalid_argument for an empty list or bad indices,
+// std::runtime_error if the surface is non-manifold, non-orientable or not closed.
+Compartment make_compartment(const Mesh& mesh, std::vector<int> triangles);
 
 }  // namespace geometry
