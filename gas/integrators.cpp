@@ -131,6 +131,16 @@ class GslIntegrator : public Integrator {
     } else {
       status = gsl_odeiv2_evolve_apply(driver_->e, driver_->c, driver_->s, &sys_, &t_, t_target, &driver_->h,
                                        y_.data());
+      // A trial step that leaves the physical domain (negative mass: non-finite right-hand side)
+      // is retried with a smaller step; GSL restores t and y before returning GSL_EBADFUNC.
+      for (int retry = 0; status == GSL_EBADFUNC && retry < 40; ++retry) {
+        t_ = t0;
+        y_ = y0;
+        driver_->h *= 0.25;
+        gsl_odeiv2_evolve_reset(driver_->e);
+        status = gsl_odeiv2_evolve_apply(driver_->e, driver_->c, driver_->s, &sys_, &t_, t_target, &driver_->h,
+                                         y_.data());
+      }
     }
     if (status != GSL_SUCCESS) {
       t_ = t0;
