@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 1 a run that failed (diverged, criterion missed), 2 bad input.
 
 #include "apps/gas_driver.hpp"
+#include "apps/mesh_builder.hpp"
 #include "apps/run_driver.hpp"
 #include "apps/scene.hpp"
 #include "verification/case.hpp"
@@ -46,6 +47,10 @@ int main(int argc, char** argv) {
   run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
   run->add_flag("--quiet", quiet, "no progress on stderr");
 
+  auto* mesh_cmd = app.add_subcommand("mesh", "reference and folded meshes: .msh v4.1, .vtu, summary.json");
+  mesh_cmd->add_option("scene", scene_path, "scene file (JSON) with a mesh section (and a fold section)")->required();
+  mesh_cmd->add_option("-o,--output", out_dir, "output directory")->required();
+
   std::string integrator;
   auto* gas_cmd = app.add_subcommand("gas", "the gas model alone: gas.csv, summary.json, pressures.png");
   gas_cmd->add_option("scene", scene_path, "scene file (JSON) with a gas section")->required();
@@ -88,6 +93,18 @@ int main(int argc, char** argv) {
                   << "; outputs so far kept in " << out_dir << " (summary.json: complete = false)\n";
         return 1;
       }
+      return 0;
+    }
+    if (*mesh_cmd) {
+      const inflate_app::MeshScene scene = inflate_app::load_mesh_scene(scene_path);
+      // Build (and so validate) everything before the directory exists.
+      const geometry::Mesh reference = inflate_app::build_mesh(scene.mesh, scene.file);
+      inflate_app::build_folded(reference, scene.mesh, scene.fold, scene.file);
+      const auto summary = inflate_app::write_mesh_outputs(scene, out_dir);
+      std::cerr << "[inflate mesh] " << summary["nodes"] << " nodes, " << summary["triangles"] << " triangles; fold strain max "
+                << summary["fold_edge_strain_max_abs"] << ", intersecting pairs " << summary["intersecting_triangle_pairs"]
+                << ", envelope radius " << summary["envelope_radius_about_z"] << " m, height " << summary["envelope_height"]
+                << " m\n";
       return 0;
     }
     if (*gas_cmd) {

@@ -1,6 +1,7 @@
 #include "apps/run_driver.hpp"
 
-#include "geometry/shapes.hpp"
+#include "apps/mesh_builder.hpp"
+#include "geometry/dxf_writer.hpp"
 #include "geometry/vtu_writer.hpp"
 #include "springmass/pressure.hpp"
 
@@ -18,26 +19,11 @@ namespace inflate_app {
 
 namespace fs = std::filesystem;
 
-geometry::Mesh build_mesh(const MeshSpec& spec) {
-  try {
-    if (spec.shape == "disc") return geometry::make_disc(spec.radius, spec.edge_length);
-    if (spec.shape == "capped_cylinder")
-      return geometry::make_capped_cylinder(spec.radius, spec.length, spec.edge_length, spec.structured);
-    if (spec.shape == "sphere") return geometry::make_sphere(spec.radius, spec.edge_length);
-  } catch (const std::invalid_argument& e) {
-    throw SceneError("", "mesh", e.what());
-  }
-  throw SceneError("", "mesh.shape", "unknown shape \"" + spec.shape + "\"");
-}
-
 PreparedRun prepare_run(const Scene& scene) {
   PreparedRun run;
   run.scene = scene;
-  try {
-    run.mesh = build_mesh(scene.mesh);
-  } catch (const SceneError& e) {
-    throw SceneError(scene.file, "mesh", std::string(e.what()).substr(2));
-  }
+  run.mesh = build_mesh(scene.mesh, scene.file);
+  run.initial_positions = build_folded(run.mesh, scene.mesh, scene.fold, scene.file);
   for (const FixedSpec& f : scene.fixed)
     if (!run.mesh.node_groups.count(f.group)) {
       std::string names;
@@ -135,7 +121,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   fs::create_directories(dir / "states");
 
   RunResult result;
-  result.simulation = std::make_unique<springmass::Simulation>(run.mesh, run.mesh.positions, sc.membrane,
+  result.simulation = std::make_unique<springmass::Simulation>(run.mesh, run.initial_positions, sc.membrane,
                                                                 run.dt, sc.damping_alpha);
   springmass::Simulation& sim = *result.simulation;
   for (const FixedSpec& f : sc.fixed)
@@ -179,6 +165,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   const long output_every = std::max(1L, std::lround(sc.output.interval / run.dt));
   const long history_every = std::max(1L, std::lround(sc.output.history_interval / run.dt));
   int state_index = 0;
+  std::vector<std::pair<std::string, std::vector<geometry::Vec3>>> dxf_layers;
   std::string status = "finished", message;
   double residual = std::nan("");
   int steady_checks = 0;
@@ -207,12 +194,21 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     // The balance is checked once the energies are more than round-off (after a few steps).
     const bool diverged = sim.non_finite() || !std::isfinite(eb.strain) ||
                           (v.step >= 20 && eb.relative_balance_error() > sc.energy_error_limit);
-    if (sc.output.vtu && (v.step % output_every == 0 || final_step || diverged) && std::isfinite(eb.kinetic)) {
-      char name[64];
-      std::snprintf(name, sizeof name, "states/state_%04d.vtu", state_index++);
-      write_state(dir / name, run, sim, v);
-      pvd.add(v.time, name);
-      pvd.write();
+    if ((sc.output.vtu || sc.output.dxf) && (v.step % output_every == 0 || final_step || diverged) &&
+        std::isfinite(eb.kinetic)) {
+      if (sc.output.vtu) {
+        char name[64];
+        std::snprintf(name, sizeof name, "states/state_%04d.vtu", state_index);
+        write_state(dir / name, run, sim, v);
+        pvd.add(v.time, name);
+        pvd.write();
+      }
+      if (sc.output.dxf) {
+        std::vector<geometry::Vec3> p(run.mesh.num_nodes());
+        for (int i = 0; i < run.mesh.num_nodes(); ++i) p[i] = {v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]};
+        dxf_layers.emplace_back(geometry::state_layer_name(state_index, v.time), std::move(p));
+      }
+      ++state_index;
     }
     if (diverged) {
       status = "diverged";
@@ -280,6 +276,10 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     for (int c = 0; c < 3; ++c)
       summary["displacement_" + p.first + "_" + std::string(1, char('x' + c))] =
           xf[3 * p.second + c] - run.mesh.positions[p.second][c];
+  if (sc.output.dxf && !dxf_layers.empty()) {
+    geometry::write_dxf((dir / "states.dxf").string(), run.mesh.triangles, dxf_layers);
+    summary["dxf_layers"] = dxf_layers.size();
+  }
   if (options.annotate && result.complete) options.annotate(summary, run, sim);
   write_json_atomically(dir / "summary.json", summary);
   result.summary = summary;

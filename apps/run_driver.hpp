@@ -18,13 +18,13 @@ namespace inflate_app {
 // before any output directory exists.
 struct PreparedRun {
   Scene scene;
-  geometry::Mesh mesh;
+  geometry::Mesh mesh;                          // reference (rest lengths, masses)
+  std::vector<geometry::Vec3> initial_positions;  // x_0: the folded state (or the reference)
   double dt = 0;            // step used [s]
   double dt_bound = 0;      // stable bound l_min / c_L [s]
   std::vector<std::array<int, 3>> pressure_triangles;
 };
 
-geometry::Mesh build_mesh(const MeshSpec& spec);  // throws SceneError for impossible meshes
 PreparedRun prepare_run(const Scene& scene);     // throws SceneError
 
 struct RunOptions {

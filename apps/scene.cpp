@@ -4,10 +4,63 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <sstream>
 
 namespace inflate_app {
+
+MeshSpec parse_mesh_section(Section& m) {
+  MeshSpec spec;
+  spec.shape = m.text("shape", "", true);
+  static const std::set<std::string> shapes = {"disc", "capped_cylinder", "sphere", "tube", "torus", "reflector"};
+  if (!shapes.count(spec.shape))
+    m.fail("shape", "\"" + spec.shape + "\" is not a shape (disc, capped_cylinder, sphere, tube, torus, reflector)");
+  spec.preset = m.text("preset", "");
+  if (!spec.preset.empty() && spec.preset != "paper") m.fail("preset", "\"" + spec.preset + "\" is not a preset (paper)");
+  const bool paper = spec.preset == "paper";
+  if (paper && spec.shape != "tube" && spec.shape != "torus" && spec.shape != "reflector")
+    m.fail("preset", "the paper preset exists for tube, torus and reflector");
+  if (spec.shape == "torus") {
+    spec.major_radius = m.required_number("major_radius");
+    require_positive(m, "major_radius", spec.major_radius);
+    spec.minor_radius = m.required_number("minor_radius");
+    require_positive(m, "minor_radius", spec.minor_radius);
+    if (!(spec.minor_radius < spec.major_radius)) m.fail("minor_radius", "must be below major_radius");
+  } else if (spec.shape == "reflector") {
+    spec.aperture_diameter = m.required_number("aperture_diameter");
+    require_positive(m, "aperture_diameter", spec.aperture_diameter);
+    spec.focal_length = m.required_number("focal_length");
+    require_positive(m, "focal_length", spec.focal_length);
+    spec.canopy_focal_length = m.number("canopy_focal_length", std::numeric_limits<double>::infinity());
+    require_positive(m, "canopy_focal_length", spec.canopy_focal_length);
+  } else {
+    spec.radius = m.required_number("radius");
+    require_positive(m, "radius", spec.radius);
+  }
+  if (spec.shape == "capped_cylinder" || spec.shape == "tube") {
+    spec.length = m.required_number("length");
+    require_positive(m, "length", spec.length);
+    spec.structured = m.boolean("structured", spec.shape == "tube");
+  }
+  if (spec.shape == "tube" || spec.shape == "torus") {
+    const double c = m.number("compartments", 1);
+    if (!(c >= 1 && c == std::floor(c))) m.fail("compartments", "must be a whole number >= 1");
+    spec.compartments = static_cast<int>(c);
+  }
+  if (!paper) {
+    spec.edge_length = m.required_number("edge_length");
+    require_positive(m, "edge_length", spec.edge_length);
+    const double size = spec.shape == "torus"       ? spec.minor_radius
+                        : spec.shape == "reflector" ? 0.5 * spec.aperture_diameter
+                                                    : spec.radius;
+    if (spec.edge_length > size) m.fail("edge_length", "must not exceed the radius (" + std::to_string(size) + " m)");
+  }
+  m.finish();
+  return spec;
+}
 
 Scene parse_scene(const std::string& text, const std::string& file) {
   json root;
@@ -23,21 +76,11 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 
   {
     Section m = top.section("mesh", true);
-    sc.mesh.shape = m.text("shape", "", true);
-    if (sc.mesh.shape != "disc" && sc.mesh.shape != "capped_cylinder" && sc.mesh.shape != "sphere")
-      m.fail("shape", "\"" + sc.mesh.shape + "\" is not a shape (disc, capped_cylinder, sphere)");
-    sc.mesh.radius = m.required_number("radius");
-    require_positive(m, "radius", sc.mesh.radius);
-    if (sc.mesh.shape == "capped_cylinder") {
-      sc.mesh.length = m.required_number("length");
-      require_positive(m, "length", sc.mesh.length);
-      sc.mesh.structured = m.boolean("structured", false);
-    }
-    sc.mesh.edge_length = m.required_number("edge_length");
-    require_positive(m, "edge_length", sc.mesh.edge_length);
-    if (sc.mesh.edge_length > sc.mesh.radius)
-      m.fail("edge_length", "must not exceed the radius (" + std::to_string(sc.mesh.radius) + " m)");
-    m.finish();
+    sc.mesh = parse_mesh_section(m);
+  }
+  if (top.has("fold")) {
+    sc.fold = top.raw("fold");
+    if (!sc.fold.is_object()) top.fail("fold", "must be an object");
   }
   {
     Section m = top.section("material", true);
@@ -127,6 +170,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     sc.output.history_interval = m.number("history_interval", 0);
     require_non_negative(m, "history_interval", sc.output.history_interval);
     sc.output.vtu = m.boolean("vtu", true);
+    sc.output.dxf = m.boolean("dxf", false);
     m.finish();
     if (sc.output.interval == 0) sc.output.interval = sc.time.end / 10;
     if (sc.output.history_interval == 0) sc.output.history_interval = sc.output.interval / 10;

@@ -5,6 +5,8 @@
 
 #include "springmass/membrane.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -19,11 +21,15 @@ class SceneError : public std::runtime_error {
 };
 
 struct MeshSpec {
-  std::string shape;       // "disc" | "capped_cylinder" | "sphere"
-  double radius = 0;       // [m]
-  double length = 0;       // [m], capped_cylinder only
-  double edge_length = 0;  // target edge length [m]
-  bool structured = false; // capped_cylinder: transfinite (regular) wall mesh
+  std::string shape;       // disc | capped_cylinder | sphere | tube | torus | reflector
+  std::string preset;      // "" or "paper" (tube 5x6 open, torus 24x6, reflector 8 rings x 24)
+  double radius = 0;       // [m] (disc, cylinder, sphere, tube)
+  double length = 0;       // [m] (capped_cylinder, tube)
+  double edge_length = 0;  // target edge length [m] (not with the paper preset)
+  bool structured = false; // capped_cylinder, tube: transfinite (regular) wall mesh
+  int compartments = 1;    // tube, torus
+  double major_radius = 0, minor_radius = 0;                              // torus [m]
+  double aperture_diameter = 0, focal_length = 0, canopy_focal_length = 0;  // reflector [m]
 };
 
 struct FixedSpec {
@@ -50,12 +56,14 @@ struct OutputSpec {
   double interval = 0;          // .vtu states every this many seconds [s]; 0 = end/10
   double history_interval = 0;  // history.csv rows every [s]; 0 = interval/10
   bool vtu = true;
+  bool dxf = false;             // also DIR/states.dxf, one layer per written state
 };
 
 struct Scene {
   std::string file;  // path it was read from (for messages)
   std::string name;
   MeshSpec mesh;
+  nlohmann::json fold;  // the "fold" section as written (null: none); parsed by build_folded
   springmass::MembraneModel membrane;
   PressureSpec pressure;
   std::vector<FixedSpec> fixed;
@@ -67,5 +75,8 @@ struct Scene {
 
 Scene load_scene(const std::string& path);               // throws SceneError
 Scene parse_scene(const std::string& json_text, const std::string& file_label);
+// The "mesh" section alone (shared by `inflate run` and `inflate mesh`).
+class Section;
+MeshSpec parse_mesh_section(Section& m);
 
 }  // namespace inflate_app

@@ -66,6 +66,42 @@ assert s['states_written'] >= 1
 rc=$?
 if [ $rc -eq 0 ] && grep -q "inflate run] finished" "$work/good.err" && "$PYTHON" "$here/check_outputs.py" "$work/out_good"; then ok; else bad "good run: rc=$rc"; fi
 
+# inflate mesh: reference and folded .msh (same numbering) read back by meshio; bad folds exit 2.
+"$INFLATE" mesh "$here/scenes/mesh_zfold.json" -o "$work/out_mesh" 2>"$work/mesh.err"
+rc=$?
+if [ $rc -eq 0 ] && "$PYTHON" -c "
+import json, meshio, numpy as np
+s = json.load(open('$work/out_mesh/summary.json'))
+r = meshio.read('$work/out_mesh/reference.msh'); f = meshio.read('$work/out_mesh/folded.msh')
+assert len(r.points) == len(f.points) == s['nodes'], (len(r.points), s['nodes'])
+tr = [c.data for c in r.cells if c.type == 'triangle']; tf = [c.data for c in f.cells if c.type == 'triangle']
+assert sum(len(c) for c in tr) == s['triangles']
+assert all((a == b).all() for a, b in zip(tr, tf)), 'same connectivity'
+assert np.abs(r.points - f.points).max() > 1e-3, 'folded differs'
+assert s['intersecting_triangle_pairs'] == 0
+assert abs(s['area_reference'] - 2 * np.pi * 0.012 * 0.2 - 2 * np.pi * 0.012**2) < 0.01 * s['area_reference']
+"; then ok; else bad "inflate mesh: rc=$rc $(cat "$work/mesh.err")"; fi
+"$PYTHON" "$here/make_bad_scene.py" "$here/scenes/mesh_zfold.json" "$work/bad_fold.json" 's["fold"]["fold_angles_deg"] = [200]'
+"$INFLATE" mesh "$work/bad_fold.json" -o "$work/out_bad_fold" 2>"$work/bad_fold.err"
+if [ $? -eq 2 ] && grep -q "bad_fold.json: fold: zfold.fold_angles_deg" "$work/bad_fold.err" && [ ! -e "$work/out_bad_fold" ]; then ok; else bad "bad fold angle: $(cat "$work/bad_fold.err")"; fi
+"$PYTHON" "$here/make_bad_scene.py" "$here/scenes/mesh_zfold.json" "$work/bad_pattern.json" 's["fold"]["pattern"] = "origami"'
+"$INFLATE" mesh "$work/bad_pattern.json" -o "$work/out_bad_pattern" 2>"$work/bad_pattern.err"
+if [ $? -eq 2 ] && grep -q "fold.pattern" "$work/bad_pattern.err"; then ok; else bad "bad fold pattern: $(cat "$work/bad_pattern.err")"; fi
+
+# DXF output of a run: one layer per state, read back by ezdxf.
+"$PYTHON" "$here/make_bad_scene.py" "$here/scenes/base.json" "$work/dxf.json" 's["output"]["dxf"] = True; s["output"]["vtu"] = False'
+"$INFLATE" run "$work/dxf.json" -o "$work/out_dxf" --quiet 2>"$work/dxf.err"
+rc=$?
+if [ $rc -eq 0 ] && "$PYTHON" -c "
+import json, ezdxf
+s = json.load(open('$work/out_dxf/summary.json'))
+doc = ezdxf.readfile('$work/out_dxf/states.dxf')
+layers = [l.dxf.name for l in doc.layers if l.dxf.name.startswith('state_')]
+assert len(layers) == s['states_written'] == s['dxf_layers'] >= 2, (layers, s['states_written'])
+faces = [e for e in doc.modelspace() if e.dxftype() == '3DFACE']
+assert len(faces) == s['triangles'] * len(layers), (len(faces), s['triangles'])
+"; then ok; else bad "dxf output: rc=$rc $(cat "$work/dxf.err")"; fi
+
 # Help and the case list.
 if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi
 list=$("$INFLATE" verify --list)

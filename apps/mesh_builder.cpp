@@ -1,0 +1,271 @@
+#include "apps/mesh_builder.hpp"
+
+#include "apps/json_section.hpp"
+#include "geometry/components.hpp"
+#include "geometry/folding.hpp"
+#include "geometry/msh_io.hpp"
+#include "geometry/proximity.hpp"
+#include "geometry/shapes.hpp"
+#include "geometry/vtu_writer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace inflate_app {
+
+namespace fs = std::filesystem;
+
+geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file) {
+  const bool paper = s.preset == "paper";
+  try {
+    if (s.shape == "disc") return geometry::make_disc(s.radius, s.edge_length);
+    if (s.shape == "capped_cylinder") return geometry::make_capped_cylinder(s.radius, s.length, s.edge_length, s.structured);
+    if (s.shape == "sphere") return geometry::make_sphere(s.radius, s.edge_length);
+    if (s.shape == "tube")
+      return paper ? geometry::make_open_tube_structured(s.radius, s.length, 5, 6)
+                   : geometry::make_tube(s.radius, s.length, s.edge_length, s.compartments, s.structured);
+    if (s.shape == "torus")
+      return paper ? geometry::make_torus_structured(s.major_radius, s.minor_radius, geometry::paper_torus_n_major,
+                                                     geometry::paper_torus_n_minor)
+                   : geometry::make_torus(s.major_radius, s.minor_radius, s.edge_length, s.compartments);
+    if (s.shape == "reflector")
+      return paper ? geometry::make_reflector_structured(s.aperture_diameter, s.focal_length, s.canopy_focal_length,
+                                                         geometry::paper_reflector_rings,
+                                                         geometry::paper_reflector_sectors)
+                   : geometry::make_reflector(s.aperture_diameter, s.focal_length, s.canopy_focal_length, s.edge_length);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(file, "mesh", e.what());
+  } catch (const std::runtime_error& e) {
+    throw SceneError(file, "mesh", std::string("gmsh could not produce this mesh: ") + e.what());
+  }
+  throw SceneError(file, "mesh.shape", "unknown shape \"" + s.shape + "\"");
+}
+
+namespace {
+
+geometry::LensSection read_lens(Section& f) {
+  geometry::LensSection l;
+  l.lens_radius = f.number("lens_radius", l.lens_radius);
+  l.layer_gap = f.number("layer_gap", l.layer_gap);
+  return l;
+}
+
+std::vector<double> read_numbers(Section& f, const std::string& key, std::vector<double> fallback) {
+  if (!f.has(key)) return fallback;
+  const json& v = f.raw(key);
+  if (!v.is_array()) f.fail(key, "must be an array of numbers");
+  std::vector<double> out;
+  for (const json& x : v) {
+    if (!x.is_number()) f.fail(key, "must be an array of numbers");
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+int whole(Section& f, const std::string& key, int fallback) {
+  const double v = f.number(key, fallback);
+  if (v != std::floor(v)) f.fail(key, "must be a whole number");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+std::vector<geometry::Vec3> build_folded(const geometry::Mesh& mesh, const MeshSpec& spec, const json& fold,
+                                         const std::string& file) {
+  if (fold.is_null()) return mesh.positions;
+  Section f(fold, "fold", file);
+  const std::string pattern = f.text("pattern", "", true);
+  try {
+    if (pattern == "zfold" || pattern == "curve") {
+      if (spec.shape != "tube" && spec.shape != "capped_cylinder")
+        f.fail("pattern", pattern + " folds a tube (mesh.shape tube or capped_cylinder)");
+      if (pattern == "zfold") {
+        geometry::ZFoldParams p;
+        p.radius = spec.radius;
+        p.length = spec.length;
+        p.links = whole(f, "links", p.links);
+        p.fold_positions = read_numbers(f, "fold_positions", {});
+        p.fold_angles_deg = read_numbers(f, "fold_angles_deg", p.fold_angles_deg);
+        p.section = read_lens(f);
+        p.flatten_half_length = f.number("flatten_half_length", p.flatten_half_length);
+        p.bend_radius = f.number("bend_radius", p.bend_radius);
+        p.max_bend_strain = f.number("max_bend_strain", p.max_bend_strain);
+        p.tip_azimuth_deg = f.number("tip_azimuth_deg", p.tip_azimuth_deg);
+        p.first_direction = whole(f, "first_direction", p.first_direction);
+        f.finish();
+        return geometry::ZFold(p).apply(mesh.positions);
+      }
+      geometry::CurveFoldParams p;
+      p.radius = spec.radius;
+      p.length = spec.length;
+      p.a = f.number("a", p.a);
+      p.b = f.number("b", p.b);
+      p.section = read_lens(f);
+      p.tip_azimuth_deg = f.number("tip_azimuth_deg", p.tip_azimuth_deg);
+      p.direction = whole(f, "direction", p.direction);
+      f.finish();
+      return geometry::CurveFold(p).apply(mesh.positions);
+    }
+    if (pattern == "torus") {
+      if (spec.shape != "torus") f.fail("pattern", "torus folds a torus (mesh.shape torus)");
+      geometry::TorusFoldParams p;
+      p.axis_radius = spec.major_radius;
+      p.tube_radius = spec.minor_radius;
+      p.links = whole(f, "links", p.links);
+      p.fold_angle_deg = f.number("fold_angle_deg", p.fold_angle_deg);
+      p.phase_deg = f.number("phase_deg", p.phase_deg);
+      p.flatten = f.boolean("flatten", p.flatten);
+      p.section = read_lens(f);
+      p.section_scale = f.number("section_scale", p.section_scale);
+      p.tips_on_hinges = f.boolean("tips_on_hinges", p.tips_on_hinges);
+      p.tip_poloidal_deg = f.number("tip_poloidal_deg", p.tip_poloidal_deg);
+      f.finish();
+      return geometry::TorusFold(p).apply(mesh.positions);
+    }
+    if (pattern == "reflector") {
+      if (spec.shape != "reflector") f.fail("pattern", "reflector folds a reflector (mesh.shape reflector)");
+      geometry::ReflectorFoldParams p;
+      p.aperture_diameter = spec.aperture_diameter;
+      p.focal_length = spec.focal_length;
+      p.gores = whole(f, "gores", p.gores);
+      p.radius_ratio = f.number("radius_ratio", p.radius_ratio);
+      p.parallel_folds = whole(f, "parallel_folds", p.parallel_folds);
+      p.phase_deg = f.number("phase_deg", p.phase_deg);
+      p.canopy_gap = f.number("canopy_gap", p.canopy_gap);
+      p.canopy_side = whole(f, "canopy_side", p.canopy_side);
+      p.surface_tolerance = f.number("surface_tolerance", p.surface_tolerance);
+      f.finish();
+      return geometry::ReflectorFold(p).apply(mesh.positions);
+    }
+  } catch (const std::invalid_argument& e) {
+    // The fold classes name their parameter ("zfold.fold_angles_deg[1]: ...").
+    throw SceneError(file, "fold", e.what());
+  }
+  f.fail("pattern", "\"" + pattern + "\" is not a fold pattern (zfold, curve, torus, reflector)");
+}
+
+MeshScene load_mesh_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(path, "", "cannot be read (no such file or no permission)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  json root;
+  try {
+    root = json::parse(ss.str());
+  } catch (const json::parse_error& e) {
+    throw SceneError(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  MeshScene sc;
+  sc.file = path;
+  Section top(root, "", sc.file);
+  sc.name = top.text("name", "mesh");
+  {
+    Section m = top.section("mesh", true);
+    sc.mesh = parse_mesh_section(m);
+  }
+  if (top.has("fold")) sc.fold = top.raw("fold");
+  for (const char* run_key : {"material", "membrane", "pressure", "boundary", "damping", "time", "output", "solver",
+                              "gas", "integrator"})
+    if (top.has(run_key)) top.raw(run_key);  // belongs to `inflate run`; not read here
+  top.finish();
+  return sc;
+}
+
+std::vector<std::string> disjoint_element_groups(const geometry::Mesh& mesh) {
+  std::vector<std::pair<std::size_t, std::string>> by_size;
+  for (const auto& [name, tris] : mesh.element_groups) by_size.emplace_back(tris.size(), name);
+  std::sort(by_size.begin(), by_size.end());
+  std::vector<char> taken(mesh.triangles.size(), 0);
+  std::vector<std::string> out;
+  for (const auto& [size, name] : by_size) {
+    const auto& tris = mesh.element_groups.at(name);
+    if (std::any_of(tris.begin(), tris.end(), [&](int t) { return taken[t] != 0; })) continue;
+    for (int t : tris) taken[t] = 1;
+    out.push_back(name);
+  }
+  return out;
+}
+
+json mesh_report(const geometry::Mesh& mesh, const std::vector<geometry::Vec3>& folded) {
+  json j;
+  j["nodes"] = mesh.num_nodes();
+  j["triangles"] = mesh.num_triangles();
+  geometry::Mesh fm = mesh;
+  fm.positions = folded;
+  j["area_reference"] = geometry::total_area(mesh);
+  j["area_folded"] = geometry::total_area(fm);
+  for (const auto& [name, c] : mesh.compartments) {
+    j["volume_reference_" + name] = geometry::compartment_volume(mesh, c, mesh.positions);
+    j["volume_folded_" + name] = geometry::compartment_volume(mesh, c, folded);
+  }
+  const auto stats = geometry::summarize_strains(geometry::edge_strains(mesh, folded));
+  j["fold_edge_strain_max_abs"] = stats.max_abs;
+  j["fold_edge_strain_max_tension"] = stats.max_tension;
+  j["fold_edge_strain_max_compression"] = stats.max_compression;
+  j["fold_edge_strain_mean_abs"] = stats.mean_abs;
+  std::vector<double> x;
+  x.reserve(3 * folded.size());
+  for (const auto& p : folded) x.insert(x.end(), {p.x(), p.y(), p.z()});
+  const auto inter = geometry::find_self_intersections(mesh, x.data(), 100);
+  j["intersecting_triangle_pairs"] = inter.pairs.size();
+  j["intersections_truncated"] = inter.truncated;
+  double rmax = 0, zmin = INFINITY, zmax = -INFINITY;
+  geometry::Vec3 lo = folded.front(), hi = folded.front();
+  for (const auto& p : folded) {
+    rmax = std::max(rmax, std::hypot(p.x(), p.y()));
+    zmin = std::min(zmin, p.z());
+    zmax = std::max(zmax, p.z());
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double search = 0.05 * (hi - lo).norm() + 1e-12;
+  const auto close = geometry::closest_nonadjacent_pair(mesh, x.data(), search);
+  j["min_nonadjacent_distance"] = std::isfinite(close.distance) ? json(close.distance) : json(nullptr);
+  j["min_nonadjacent_search_radius"] = search;
+  j["envelope_radius_about_z"] = rmax;
+  j["envelope_height"] = zmax - zmin;
+  j["bounding_box_min"] = {lo.x(), lo.y(), lo.z()};
+  j["bounding_box_max"] = {hi.x(), hi.y(), hi.z()};
+  return j;
+}
+
+json write_mesh_outputs(const MeshScene& sc, const std::string& dir_name) {
+  const geometry::Mesh mesh = build_mesh(sc.mesh, sc.file);
+  const std::vector<geometry::Vec3> folded = build_folded(mesh, sc.mesh, sc.fold, sc.file);
+  const fs::path dir(dir_name);
+  fs::create_directories(dir);
+  const auto groups = disjoint_element_groups(mesh);
+  geometry::write_msh(mesh, (dir / "reference.msh").string(), groups);
+  geometry::Mesh fm = mesh;
+  fm.positions = folded;
+  geometry::write_msh(fm, (dir / "folded.msh").string(), groups);
+  std::vector<geometry::VtuField> cell;
+  geometry::VtuField group{"element_group", 1, std::vector<double>(mesh.num_triangles(), -1)};
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (int t : mesh.element_groups.at(groups[g])) group.values[t] = double(g);
+  geometry::VtuField strain{"fold_edge_strain_max", 1, std::vector<double>(mesh.num_triangles(), 0)};
+  for (int t = 0; t < mesh.num_triangles(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+      const double L = (mesh.positions[b] - mesh.positions[a]).norm(), l = (folded[b] - folded[a]).norm();
+      strain.values[t] = std::max(strain.values[t], std::abs(l / L - 1));
+    }
+  geometry::write_vtu((dir / "reference.vtu").string(), mesh.positions, mesh.triangles, {}, {group});
+  geometry::write_vtu((dir / "folded.vtu").string(), folded, mesh.triangles, {}, {group, strain});
+  json j = mesh_report(mesh, folded);
+  j["scene"] = sc.file;
+  j["name"] = sc.name;
+  j["shape"] = sc.mesh.shape;
+  j["fold_pattern"] = sc.fold.is_null() ? "none" : sc.fold.value("pattern", "");
+  j["msh_physical_surfaces"] = groups;
+  std::ofstream(dir / "summary.json") << std::setw(2) << j << "\n";
+  return j;
+}
+
+}  // namespace inflate_app
