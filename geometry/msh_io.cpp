@@ -76,13 +76,10 @@ void write_msh(const Mesh& mesh, const std::string& path,
   const int n_surfaces = static_cast<int>(surface_of_signature.size());
   bool some_triangle_ungrouped = surface_of_signature.count(std::vector<int>{}) > 0;
 
-  // each node is classified on the first surface (in triangle order) that uses it
-  std::vector<int> surface_of_node(mesh.num_nodes(), 0);
-  for (int t = 0; t < nt; ++t)
-    for (int v : mesh.triangles[t])
-      if (surface_of_node[v] == 0) surface_of_node[v] = surface_of_triangle[t];
-  for (auto& s : surface_of_node)
-    if (s == 0) s = 1;  // isolated nodes: first surface
+  // Every node is classified on surface 1, so the file holds a single node block in tag order:
+  // readers that number vertices by their order in the file (deal.II's GridIn) then keep node i
+  // as vertex i, and the FE and spring-mass results can be compared node by node.
+  std::vector<int> surface_of_node(mesh.num_nodes(), 1);
 
   const std::string context = "gmsh could not write the mesh to " + path;
   detail::GmshSession session("write_msh");

@@ -110,7 +110,7 @@ void check_same_mesh(const Mesh& mesh, const TriangulationInfo& info,
   const auto boundaries = expected_boundary_ids(mesh);
   BOOST_CHECK(info.boundary_faces_per_id == boundaries);
 
-  // Same mesh up to vertex numbering: the vertices are the mesh nodes (a bijection) and cell c
+  // Same mesh: the vertices are the mesh nodes (a bijection, the identity) and cell c
   // is triangle c with its node order (hence its orientation).
   BOOST_REQUIRE_EQUAL(info.vertices.size(), static_cast<std::size_t>(mesh.num_nodes()));
   BOOST_REQUIRE_EQUAL(info.cell_vertices.size(), static_cast<std::size_t>(mesh.num_triangles()));
@@ -131,6 +131,8 @@ void check_same_mesh(const Mesh& mesh, const TriangulationInfo& info,
         break;
       }
   BOOST_CHECK_EQUAL(other_cells, 0);
+  // write_msh puts all nodes in one block in tag order: deal.II vertex v is mesh node v.
+  BOOST_CHECK_EQUAL(identity, mesh.num_nodes());
   BOOST_TEST_MESSAGE(mesh.num_nodes() << " vertices (" << identity << " keep their geometry index), "
                      << mesh.num_triangles() << " cells, " << info.cells_per_material_id.size()
                      << " material ids, " << info.boundary_faces_per_id.size()
