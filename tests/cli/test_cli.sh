@@ -102,6 +102,41 @@ faces = [e for e in doc.modelspace() if e.dxftype() == '3DFACE']
 assert len(faces) == s['triangles'] * len(layers), (len(faces), s['triangles'])
 "; then ok; else bad "dxf output: rc=$rc $(cat "$work/dxf.err")"; fi
 
+# inflate gas: good run, bad input (exit 2, key named, no DIR), a failing integrator (exit 1).
+gas_scene="$here/../../scenes/gas_two_chamber.json"
+"$INFLATE" gas "$gas_scene" -o "$work/out_gas" --integrator rk8pd --quiet 2>"$work/gas.err"
+rc=$?
+if [ $rc -eq 0 ] && "$PYTHON" -c "
+import json, csv
+s = json.load(open('$work/out_gas/summary.json'))
+assert s['integrator'] == 'rk8pd' and s['complete'] is True
+assert abs(s['time_opening_chamber1_chamber2'] - 0.9) < 0.05, s
+rows = list(csv.DictReader(open('$work/out_gas/gas.csv')))
+assert abs(float(rows[-1]['P_chamber2']) - 101325 - 35000) < 700
+" && [ -s "$work/out_gas/pressures.png" ]; then ok; else bad "inflate gas: rc=$rc $(cat "$work/gas.err")"; fi
+expect_bad_gas() {
+  local name="$1" edit="$2" key="$3"
+  "$PYTHON" "$here/make_bad_scene.py" "$gas_scene" "$work/$name.json" "$edit"
+  "$INFLATE" gas "$work/$name.json" -o "$work/out_$name" --quiet 2>"$work/$name.err"
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -q "$name.json" "$work/$name.err" && grep -q -- "$key" "$work/$name.err" && [ ! -e "$work/out_$name" ]; then ok;
+  else bad "$name: rc=$rc $(cat "$work/$name.err")"; fi
+}
+expect_bad_gas gas_negative_volume 's["gas"]["compartments"][0]["deployed_volume"] = -1' "gas.compartments\[0\].deployed_volume"
+expect_bad_gas gas_negative_area 's["gas"]["connections"][0]["area"] = -1e-6' "gas.connections\[0\].area"
+expect_bad_gas gas_bad_ratio 's["gas"]["connections"][0]["opening"]["ratio"] = 1.0' "gas.connections\[0\].opening.ratio"
+expect_bad_gas gas_cold 's["gas"]["compartments"][1]["initial_temperature"] = -5' "gas.compartments\[1\].initial_temperature"
+expect_bad_gas gas_weak_supply 's["gas"]["supply"]["pressure"] = 90000' "gas.supply.pressure"
+expect_bad_gas gas_unknown_integrator 's["integrator"]["name"] = "euler"' "integrator.name"
+expect_bad_gas gas_unknown_key 's["gas"]["compartments"][0]["colour"] = "red"' "gas.compartments\[0\].colour: unknown key"
+"$PYTHON" "$here/make_bad_scene.py" "$gas_scene" "$work/gas_fail.json" 's["integrator"]["max_steps"] = 50'
+"$INFLATE" gas "$work/gas_fail.json" -o "$work/out_gas_fail" --quiet 2>"$work/gas_fail.err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "cvode_bdf failed at t = " "$work/gas_fail.err" && grep -q "chamber1: P = " "$work/gas_fail.err" \
+   && "$PYTHON" -c "
+import json; s = json.load(open('$work/out_gas_fail/summary.json')); assert s['complete'] is False and 'failed' in s['message']
+"; then ok; else bad "failing integrator: rc=$rc $(cat "$work/gas_fail.err")"; fi
+
 # Help and the case list.
 if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi
 list=$("$INFLATE" verify --list)
