@@ -88,6 +88,27 @@ if [ $? -eq 2 ] && grep -q "bad_fold.json: fold: zfold.fold_angles_deg" "$work/b
 "$INFLATE" mesh "$work/bad_pattern.json" -o "$work/out_bad_pattern" 2>"$work/bad_pattern.err"
 if [ $? -eq 2 ] && grep -q "fold.pattern" "$work/bad_pattern.err"; then ok; else bad "bad fold pattern: $(cat "$work/bad_pattern.err")"; fi
 
+expect_bad_mesh() {
+  local name="$1" base="$2" edit="$3" key="$4"
+  "$PYTHON" "$here/make_bad_scene.py" "$here/scenes/$base" "$work/$name.json" "$edit"
+  "$INFLATE" mesh "$work/$name.json" -o "$work/out_$name" 2>"$work/$name.err"
+  local rc=$?
+  if [ $rc -eq 2 ] && grep -q "$name.json" "$work/$name.err" && grep -q -- "$key" "$work/$name.err" && [ ! -e "$work/out_$name" ]; then ok;
+  else bad "$name: rc=$rc $(cat "$work/$name.err")"; fi
+}
+expect_bad_mesh torus_two_links mesh_torus.json 's["fold"]["links"] = 2' "torusfold.links"
+expect_bad_mesh torus_odd_links mesh_torus.json 's["fold"]["links"] = 7' "torusfold.links"
+expect_bad_mesh spiral_overlap mesh_curve.json 's["fold"]["a"] = 0.001' "curvefold.a"
+expect_bad_mesh too_many_compartments mesh_curve.json 's["mesh"]["compartments"] = 200' "mesh"
+expect_bad_mesh negative_radius mesh_curve.json 's["mesh"]["radius"] = -0.01' "mesh.radius"
+expect_bad_mesh fold_wrong_shape mesh_torus.json 's["fold"]["pattern"] = "zfold"' "fold.pattern"
+for m in mesh_torus mesh_curve; do
+  "$INFLATE" mesh "$here/scenes/$m.json" -o "$work/out_$m" 2>"$work/$m.err"
+  if [ $? -eq 0 ] && "$PYTHON" -c "
+import json; s = json.load(open('$work/out_$m/summary.json')); assert s['intersecting_triangle_pairs'] == 0, s
+"; then ok; else bad "$m: $(cat "$work/$m.err")"; fi
+done
+
 # DXF output of a run: one layer per state, read back by ezdxf.
 "$PYTHON" "$here/make_bad_scene.py" "$here/scenes/base.json" "$work/dxf.json" 's["output"]["dxf"] = True; s["output"]["vtu"] = False'
 "$INFLATE" run "$work/dxf.json" -o "$work/out_dxf" --quiet 2>"$work/dxf.err"
