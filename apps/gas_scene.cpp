@@ -28,7 +28,7 @@ gas::VolumeMode parse_mode(Section& s, const std::string& v) {
 
 }  // namespace
 
-gas::NetworkSpec parse_gas_section(Section& s) {
+gas::NetworkSpec parse_gas_section(Section& s, bool coupled) {
   gas::NetworkSpec n;
   try {
     n.gas = gas::gas_by_name(s.text("species", "nitrogen"));
@@ -54,7 +54,9 @@ gas::NetworkSpec parse_gas_section(Section& s) {
     Section c(comps[i], s.join("compartments[" + std::to_string(i) + "]"), s.file());
     gas::CompartmentSpec cs;
     cs.name = c.text("name", "c" + std::to_string(i));
-    cs.mode = parse_mode(c, c.text("volume_mode", "rigid"));
+    cs.mode = parse_mode(c, c.text("volume_mode", coupled ? "structure" : "rigid"));
+    if (coupled && cs.mode != gas::VolumeMode::structure)
+      c.fail("volume_mode", "a compartment of a coupled run takes its volume from the mesh (structure)");
     cs.volume = c.number("volume", 0);
     cs.deployed_volume = c.number("deployed_volume", 0);
     cs.initial_pressure = c.number("initial_pressure", n.ambient_pressure);
@@ -121,6 +123,7 @@ gas::NetworkSpec parse_gas_section(Section& s) {
     }
   }
   s.finish();
+  if (coupled) return n;  // volumes come from the mesh; prepare_run validates
   try {
     gas::validate(n);
   } catch (const std::invalid_argument& e) {
@@ -129,6 +132,16 @@ gas::NetworkSpec parse_gas_section(Section& s) {
     s.fail(what.substr(0, colon), what.substr(colon + 2));
   }
   return n;
+}
+
+void validate_gas(const gas::NetworkSpec& n, const std::string& file) {
+  try {
+    gas::validate(n);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const auto colon = what.find(": ");
+    throw SceneError(file, "gas." + what.substr(0, colon), what.substr(colon + 2));
+  }
 }
 
 gas::IntegratorSettings parse_integrator_section(Section& s) {

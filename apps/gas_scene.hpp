@@ -22,8 +22,12 @@ struct GasScene {
 GasScene load_gas_scene(const std::string& path);                      // throws SceneError
 GasScene parse_gas_scene(const std::string& text, const std::string& file);
 
-// The "gas" section -> a validated network (errors name "gas.<key>").
-gas::NetworkSpec parse_gas_section(Section& s);
+// The "gas" section -> a validated network (errors name "gas.<key>"). coupled: a run scene whose
+// compartments take V and dV/dt from the mesh (volume_mode structure; volumes are filled in and
+// the network validated by prepare_run).
+gas::NetworkSpec parse_gas_section(Section& s, bool coupled = false);
+// Raises SceneError("<file>: gas.<key>: <problem>") from gas::validate.
+void validate_gas(const gas::NetworkSpec& n, const std::string& file);
 gas::IntegratorSettings parse_integrator_section(Section& s);
 
 }  // namespace inflate_app

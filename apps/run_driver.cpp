@@ -1,5 +1,6 @@
 #include "apps/run_driver.hpp"
 
+#include "apps/gas_scene.hpp"
 #include "apps/mesh_builder.hpp"
 #include "geometry/dxf_writer.hpp"
 #include "geometry/vtu_writer.hpp"
@@ -47,6 +48,25 @@ PreparedRun prepare_run(const Scene& scene) {
     }
   }
   for (int t : tris) run.pressure_triangles.push_back(run.mesh.triangles[t]);
+  if (scene.has_gas) {
+    // Each gas compartment takes its volume from the mesh compartment of the same name: V at the
+    // folded state to start, V* = the reference (inflated) volume unless given.
+    run.pressure_triangles.clear();
+    for (std::size_t j = 0; j < run.scene.gas.compartments.size(); ++j) {
+      auto& c = run.scene.gas.compartments[j];
+      auto it = run.mesh.compartments.find(c.name);
+      if (it == run.mesh.compartments.end()) {
+        std::string names;
+        for (const auto& [n, cc] : run.mesh.compartments) names += (names.empty() ? "" : ", ") + n;
+        throw SceneError(scene.file, "gas.compartments[" + std::to_string(j) + "].name",
+                         "the mesh has no compartment \"" + c.name + "\" (it has: " + names + ")");
+      }
+      c.volume = geometry::compartment_volume(run.mesh, it->second, run.initial_positions);
+      if (c.deployed_volume <= 0) c.deployed_volume = geometry::compartment_volume(run.mesh, it->second, run.mesh.positions);
+      run.compartment_triangles.push_back(geometry::oriented_triangles(run.mesh, it->second));
+    }
+    validate_gas(run.scene.gas, scene.file);
+  }
   run.dt_bound = springmass::stable_time_step(run.mesh, scene.membrane.material);
   run.dt = scene.time.dt > 0 ? scene.time.dt : scene.time.dt_safety * run.dt_bound;
   if (run.dt > run.dt_bound && !scene.time.allow_unstable_dt) {
@@ -128,10 +148,30 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     for (int node : run.mesh.node_groups.at(f.group))
       for (int c = 0; c < 3; ++c)
         if (f.components[c]) sim.fix_dof(node, c);
-  springmass::PressureRegion region;
-  region.name = "pressure";
-  region.triangles = run.pressure_triangles;
-  const int reg = sim.add_pressure_region(region);
+  // Pressure: one region for a prescribed pressure, or one per gas compartment.
+  int reg = -1;
+  std::unique_ptr<gas::GasModel> gas_model;
+  std::unique_ptr<gas::Integrator> gas_integ;
+  std::vector<double> volume_prev;
+  const int n_comp = static_cast<int>(run.compartment_triangles.size());
+  if (sc.has_gas) {
+    gas_model = std::make_unique<gas::GasModel>(sc.gas);
+    gas_integ = gas::Integrator::create(*gas_model, sc.integrator);
+    const std::vector<double> y0 = gas_model->initial_state();
+    gas_integ->reset(0.0, y0.data());
+    for (int j = 0; j < n_comp; ++j) {
+      springmass::PressureRegion r;
+      r.name = sc.gas.compartments[j].name;
+      r.triangles = run.compartment_triangles[j];
+      sim.add_pressure_region(r);
+      volume_prev.push_back(springmass::enclosed_volume(r.triangles, sim.positions().data()));
+    }
+  } else {
+    springmass::PressureRegion region;
+    region.name = "pressure";
+    region.triangles = run.pressure_triangles;
+    reg = sim.add_pressure_region(region);
+  }
 
   // Probes: single-node groups (e.g. the disc's "centre") get displacement columns.
   std::vector<std::pair<std::string, int>> probes;
@@ -157,6 +197,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   std::ofstream hist(dir / "history.csv");
   hist << "time,step,kinetic_energy,strain_energy,external_work,damping_dissipation,energy_balance_error,"
           "gauge_pressure,volume,residual,max_displacement";
+  for (int j = 0; j < n_comp; ++j) hist << ",p_gauge_" << sc.gas.compartments[j].name << ",V_" << sc.gas.compartments[j].name;
   for (const auto& p : probes) hist << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
   hist << "\n" << std::setprecision(10);
 
@@ -183,9 +224,15 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
                                       v.velocity(3 * i + 2) * v.velocity(3 * i + 2)));
     }
     if (v.step % history_every == 0 || final_step) {
+      const double p_main = reg >= 0 ? sim.pressure_region(reg).gauge_pressure : sim.pressure_region(0).gauge_pressure;
+      double v_total = 0;
+      for (int r = 0; r < sim.num_pressure_regions(); ++r) v_total += springmass::enclosed_volume(sim.pressure_region(r).triangles, v.x);
       hist << v.time << "," << v.step << "," << eb.kinetic << "," << eb.strain << "," << eb.external_work << ","
-           << eb.damping_dissipation << "," << eb.balance_error() << "," << sim.pressure_region(reg).gauge_pressure
-           << "," << springmass::enclosed_volume(run.pressure_triangles, v.x) << "," << residual << "," << umax;
+           << eb.damping_dissipation << "," << eb.balance_error() << "," << p_main << "," << v_total << "," << residual
+           << "," << umax;
+      for (int j = 0; j < n_comp; ++j)
+        hist << "," << sim.pressure_region(j).gauge_pressure << ","
+             << springmass::enclosed_volume(sim.pressure_region(j).triangles, v.x);
       for (const auto& p : probes)
         for (int c = 0; c < 3; ++c) hist << "," << v.x[3 * p.second + c] - run.mesh.positions[p.second][c];
       hist << "\n";
@@ -229,8 +276,29 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
 
   for (long s = 0; s <= n_steps; ++s) {
     const double t = sim.time();
-    const double ramp = sc.pressure.ramp_time > 0 ? std::min(1.0, t / sc.pressure.ramp_time) : 1.0;
-    sim.set_gauge_pressure(reg, sc.pressure.gauge * ramp);
+    if (gas_model) {
+      // Gas coupling: V_j and dV_j/dt from the mesh at x_n, the gas advanced to t_n (it sub-steps
+      // as its integrator needs), the gauge pressures loaded on the compartments' surfaces.
+      for (int j = 0; j < n_comp; ++j) {
+        const double vol = springmass::enclosed_volume(sim.pressure_region(j).triangles, sim.positions().data());
+        gas_model->set_structure_volume(j, vol, s == 0 ? 0.0 : (vol - volume_prev[j]) / run.dt);
+        volume_prev[j] = vol;
+      }
+      if (t > gas_integ->time()) {
+        try {
+          gas_integ->advance_to(t);
+        } catch (const gas::IntegrationFailure& e) {
+          status = "diverged";
+          message = std::string("gas model: ") + e.what();
+          break;
+        }
+      }
+      const gas::GasState gs = gas_model->evaluate(t, gas_integ->state().data());
+      for (int j = 0; j < n_comp; ++j) sim.set_gauge_pressure(j, gs.P[j] - sc.gas.ambient_pressure);
+    } else {
+      const double ramp = sc.pressure.ramp_time > 0 ? std::min(1.0, t / sc.pressure.ramp_time) : 1.0;
+      sim.set_gauge_pressure(reg, sc.pressure.gauge * ramp);
+    }
     const bool observe = s % history_every == 0 || s % output_every == 0 || s == n_steps ||
                          (s % 64 == 0 && sc.time.steady_tolerance > 0);
     sim.step(observe ? &observer : nullptr);
@@ -271,7 +339,18 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   summary["residual_rel"] = residual;
   if (result.final_positions.empty()) result.final_positions = sim.positions();
   const std::vector<double>& xf = result.final_positions;
-  summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, xf.data());
+  if (reg >= 0) summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, xf.data());
+  for (int j = 0; j < n_comp; ++j) {
+    const std::string& name = sc.gas.compartments[j].name;
+    summary["volume_" + name] = springmass::enclosed_volume(sim.pressure_region(j).triangles, xf.data());
+    summary["deployed_volume_" + name] = sc.gas.compartments[j].deployed_volume;
+    summary["gauge_pressure_" + name] = sim.pressure_region(j).gauge_pressure;
+  }
+  if (gas_integ) {
+    summary["gas_events"] = nlohmann::json::array();
+    for (const auto& e : gas_integ->events()) summary["gas_events"].push_back({{"name", e.name}, {"time", e.time}});
+    summary["gas_rhs_evaluations"] = gas_integ->counters().rhs;
+  }
   for (const auto& p : probes)
     for (int c = 0; c < 3; ++c)
       summary["displacement_" + p.first + "_" + std::string(1, char('x' + c))] =

@@ -22,7 +22,8 @@ struct PreparedRun {
   std::vector<geometry::Vec3> initial_positions;  // x_0: the folded state (or the reference)
   double dt = 0;            // step used [s]
   double dt_bound = 0;      // stable bound l_min / c_L [s]
-  std::vector<std::array<int, 3>> pressure_triangles;
+  std::vector<std::array<int, 3>> pressure_triangles;              // prescribed pressure
+  std::vector<std::vector<std::array<int, 3>>> compartment_triangles;  // gas: per compartment, outward
 };
 
 PreparedRun prepare_run(const Scene& scene);     // throws SceneError

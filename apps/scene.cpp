@@ -1,5 +1,6 @@
 #include "apps/scene.hpp"
 
+#include "apps/gas_scene.hpp"
 #include "apps/json_section.hpp"
 
 #include <nlohmann/json.hpp>
@@ -118,6 +119,14 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     require_non_negative(m, "ramp_time", sc.pressure.ramp_time);
     sc.pressure.groups = m.strings("groups");
     m.finish();
+  }
+  if (top.has("gas")) {
+    if (top.has("pressure")) top.fail("gas", "a run takes its pressures either from \"pressure\" or from \"gas\", not both");
+    Section g = top.section("gas");
+    sc.gas = parse_gas_section(g, true);
+    sc.has_gas = true;
+    Section i = top.section("integrator");
+    sc.integrator = parse_integrator_section(i);
   }
   {
     Section m = top.section("boundary");

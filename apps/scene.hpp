@@ -3,6 +3,8 @@
 // Parsing is strict: unknown keys, wrong types, missing required keys and out-of-range values
 // raise SceneError naming the file and the key.
 
+#include "gas/integrators.hpp"
+#include "gas/network.hpp"
 #include "springmass/membrane.hpp"
 
 #include <nlohmann/json.hpp>
@@ -66,6 +68,9 @@ struct Scene {
   nlohmann::json fold;  // the "fold" section as written (null: none); parsed by build_folded
   springmass::MembraneModel membrane;
   PressureSpec pressure;
+  bool has_gas = false;             // a "gas" section: pressures from the gas model, per compartment
+  gas::NetworkSpec gas;             // compartments named like the mesh's compartments
+  gas::IntegratorSettings integrator;
   std::vector<FixedSpec> fixed;
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
