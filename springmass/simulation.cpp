@@ -32,6 +32,7 @@ Simulation::Simulation(const geometry::Mesh& reference, const std::vector<geomet
   v_new_.assign(3 * n, 0.0);
   f_int_.assign(3 * n, 0.0);
   f_ext_.assign(3 * n, 0.0);
+  f_extra_.assign(3 * n, 0.0);
   energy_.initial_strain = membrane_.strain_energy(x_.data());
   energy_.strain = energy_.initial_strain;
 }
@@ -40,7 +41,7 @@ double Simulation::relative_residual() const {
   double r2 = 0, e2 = 0;
   for (std::size_t i = 0; i < x_.size(); ++i) {
     if (inv_mass_[i] == 0) continue;
-    const double r = f_int_[i] + f_ext_[i];
+    const double r = f_int_[i] + f_ext_[i] + f_extra_[i];
     r2 += r * r;
     e2 += f_ext_[i] * f_ext_[i];
   }
@@ -60,29 +61,38 @@ void Simulation::compute_forces() {
   membrane_.add_internal_forces(x_.data(), f_int_.data());
   for (const PressureRegion& r : regions_)
     if (r.gauge_pressure != 0) add_pressure_forces(r.triangles, r.gauge_pressure, x_.data(), f_ext_.data());
+  if (extra_) {
+    std::fill(f_extra_.begin(), f_extra_.end(), 0.0);
+    extra_(x_.data(), v_old_.data(), f_extra_.data());
+  }
 }
 
 void Simulation::step(const std::function<void(const StepView&)>* observer) {
   compute_forces();
   const std::size_t ndof = x_.size();
   if (!started_) {  // corrected Eq 12: v_{-1/2} = -dt/2 F_0/m
-    for (std::size_t i = 0; i < ndof; ++i) v_old_[i] = -0.5 * dt_ * (f_int_[i] + f_ext_[i]) * inv_mass_[i];
+    for (std::size_t i = 0; i < ndof; ++i)
+      v_old_[i] = -0.5 * dt_ * (f_int_[i] + f_ext_[i] + (extra_ ? f_extra_[i] : 0.0)) * inv_mass_[i];
     started_ = true;
   }
   const double beta = 0.5 * alpha_ * dt_;
   const double keep = (1 - beta) / (1 + beta), gain = dt_ / (1 + beta);
-  double kinetic2 = 0, power_ext = 0;  // 2 KE_n and F_ext . v_n
+  double kinetic2 = 0, power_ext = 0, power_extra = 0;  // 2 KE_n, F_ext . v_n, F_extra . v_n
+  const bool extra = static_cast<bool>(extra_);
   for (std::size_t i = 0; i < ndof; ++i) {
     const double im = inv_mass_[i];
-    const double vn = keep * v_old_[i] + gain * (f_int_[i] + f_ext_[i]) * im;  // Eq 11
+    const double fe = extra ? f_extra_[i] : 0.0;
+    const double vn = keep * v_old_[i] + gain * (f_int_[i] + f_ext_[i] + fe) * im;  // Eq 11
     v_new_[i] = im == 0 ? 0.0 : vn;
     const double vmid = 0.5 * (v_old_[i] + v_new_[i]);
     kinetic2 += mass_[i / 3] * vmid * vmid;
     power_ext += f_ext_[i] * vmid;
+    power_extra += fe * vmid;
   }
   energy_.kinetic = 0.5 * kinetic2;
   energy_.damping_dissipation += alpha_ * kinetic2 * dt_;  // c v_n . v_n dt with c = alpha m
   energy_.external_work += power_ext * dt_;
+  energy_.contact_work += power_extra * dt_;
   if (!std::isfinite(kinetic2)) non_finite_ = true;
   if (observer) {
     energy_.strain = membrane_.strain_energy(x_.data());

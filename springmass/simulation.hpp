@@ -26,8 +26,10 @@ struct EnergyBook {
   double external_work = 0;        // work of pressure (and other external) forces since t_0
   double damping_dissipation = 0;  // energy removed by c = alpha m since t_0
   double initial_strain = 0;       // strain energy at t_0 (non-zero for folded states)
+  double contact_work = 0;         // work of the extra (contact) forces since t_0: minus the
+                                   // penalty energy stored and the contact damping dissipated
   double balance_error() const {
-    return kinetic + strain + damping_dissipation - external_work - initial_strain;
+    return kinetic + strain + damping_dissipation - external_work - contact_work - initial_strain;
   }
   // |balance error| relative to the largest energy that has entered the system.
   double relative_balance_error() const;
@@ -64,6 +66,12 @@ class Simulation {
   const PressureRegion& pressure_region(int region) const { return regions_[region]; }
   int num_pressure_regions() const { return static_cast<int>(regions_.size()); }
 
+  // Extra forces per step (self-contact, from the contact module, which this folder does not
+  // depend on): f += F(x_n, v_{n-1/2}); x, v, f: #nodes*3. Their work is booked as contact_work.
+  void set_extra_forces(std::function<void(const double* x, const double* v, double* f)> fn) {
+    extra_ = std::move(fn);
+  }
+
   // One step of Eq 11. If observer is set, it sees the state at t_n (positions x_n, half-step
   // velocities either side) and the strain energy of the energy book is evaluated at x_n.
   void step(const std::function<void(const StepView&)>* observer = nullptr);
@@ -92,7 +100,8 @@ class Simulation {
   Membrane membrane_;
   std::vector<double> mass_;     // #nodes
   std::vector<double> inv_mass_; // #nodes*3, 0 on fixed dofs
-  std::vector<double> x_, v_old_, v_new_, f_int_, f_ext_;
+  std::vector<double> x_, v_old_, v_new_, f_int_, f_ext_, f_extra_;
+  std::function<void(const double*, const double*, double*)> extra_;
   std::vector<PressureRegion> regions_;
   double dt_, alpha_;
   double time_ = 0;
