@@ -51,6 +51,7 @@ enable_testing()
 
 add_subdirectory(geometry)
 add_subdirectory(gas)
+add_subdirectory(contact)
 add_subdirectory(springmass)
 add_subdirectory(fem_reference)
 add_subdirectory(apps)

@@ -5,3 +5,6 @@ target_link_libraries(bench_springmass PRIVATE springmass geometry)
 add_executable(bench_gas bench_gas.cpp)
 target_link_libraries(bench_gas PRIVATE inflate_driver gas)
 target_compile_definitions(bench_gas PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_contact bench_contact.cpp)
+target_link_libraries(bench_contact PRIVATE contact geometry springmass)

@@ -1,0 +1,75 @@
+#pragma once
+// Parameters of the self-contact model (physics.md §2) and the helpers that choose them:
+// the default penalty stiffness k_p ~ E t A / l^2, the explicit stability bound k_p <= 0.25 m/dt^2
+// and its inverse, the damping coefficient c_p = 2 zeta sqrt(k_p m_eff) and the impact
+// penetration of a penalty spring. Derivations: contact/README.md.
+
+#include "geometry/mesh.hpp"
+
+#include <vector>
+
+namespace contact {
+
+enum class BroadPhase {
+  spatial_hash,  // uniform hash grid rebuilt every call: cost ~ n (default)
+  brute_force    // all node-triangle and edge-edge pairs: O(n^2), for tests and debugging
+};
+
+struct ContactParams {
+  // h* [m], > 0: contact thickness, the separation that the penalty maintains. physics.md:
+  // h* >= physical thickness and >= v_max dt; keeping the impact penetration below a fraction
+  // q of h* at the stability-bound stiffness needs h* >= 2 v dt / q (README.md §4).
+  double thickness = 1e-3;
+  // k_p [N/m], >= 0: penalty stiffness per active pair (default_stiffness(), stable_stiffness()).
+  double stiffness = 1e3;
+  // zeta [-], >= 0: damping ratio of each pair, c_p = 2 zeta sqrt(k_p m_eff) (physics.md:
+  // 0.5-1). > 0 requires nodal masses (ContactModel::set_masses).
+  double damping_ratio = 0.5;
+  // mu [-], >= 0: Coulomb friction coefficient (0 = frictionless).
+  double friction = 0;
+  // v_eps [m/s], > 0: friction regularisation; below it the friction force is viscous,
+  // |f_T| = mu F |v_T| / v_eps, above it |f_T| = mu F.
+  double friction_velocity = 1e-4;
+  // [-], in [0, 0.5]: a node's projection counts as inside a triangle if every barycentric
+  // weight is >= -inside_tolerance.
+  double inside_tolerance = 1e-3;
+  // [-], >= 0: pairs whose nodes are within this graph (ring) distance of each other are
+  // skipped. 0 skips only pairs that share a node (always skipped); 1 also skips pairs joined
+  // by one edge, and so on.
+  int exclude_rings = 0;
+  BroadPhase broad_phase = BroadPhase::spatial_hash;
+  // [-], > 0: hash cell edge = cell_factor * max(h*, mean current edge length).
+  double cell_factor = 1.0;
+
+  // Throws std::invalid_argument "contact.<key>: <problem> (got <value>)" for the first
+  // out-of-range value.
+  void validate() const;
+};
+
+// k_p = E t A / l^2 [N/m] (physics.md §2): E [Pa], t [m], A mean triangle area [m^2], l mean
+// edge length [m]. Throws std::invalid_argument if any argument is <= 0 or not finite.
+double default_stiffness(double youngs_modulus, double thickness, double mean_triangle_area,
+                         double mean_edge_length);
+// Same with A and l taken from the mesh (total_area / #triangles, mean_edge_length).
+double default_stiffness(const geometry::Mesh& mesh, double youngs_modulus, double thickness);
+
+// Largest stable penalty stiffness, 0.25 m_min / dt^2 [N/m] (physics.md §2), m_min the smallest
+// finite positive nodal mass [kg], dt [s]. This is 1/16 of the single-spring limit 4 m/dt^2
+// (omega dt <= 2 of central differences): the margin covers the membrane's own stiffness and
+// several active pairs on one node (README.md §3). Throws std::invalid_argument if dt <= 0 or
+// there is no finite positive mass.
+double stable_stiffness(const std::vector<double>& nodal_masses, double dt);
+// Largest stable time step for a given k_p [N/m]: dt = 0.5 sqrt(m_min / k_p) [s]
+// (+infinity for k_p = 0).
+double stable_time_step(const std::vector<double>& nodal_masses, double stiffness);
+// Smallest finite positive entry [kg]; throws std::invalid_argument if there is none.
+double smallest_mass(const std::vector<double>& nodal_masses);
+
+// c_p = 2 zeta sqrt(k_p m_eff) [N s/m].
+double damping_coefficient(double damping_ratio, double stiffness, double effective_mass);
+// Largest overlap of an undamped penalty spring hit at normal speed v [m/s] by effective mass
+// m [kg]: delta_max = v sqrt(m / k_p) [m] (energy: m v^2/2 = k_p delta^2/2). At the stability
+// bound k_p = 0.25 m/dt^2 this is 2 v dt.
+double impact_penetration(double speed, double effective_mass, double stiffness);
+
+}  // namespace contact

@@ -1,0 +1,77 @@
+#pragma once
+// Fixtures of the contact unit tests: flat position arrays, two overlapping sheets, a crumpled
+// sheet, a brute-force reference of the active pairs.
+
+#include "contact/contact_model.hpp"
+#include "geometry/mesh.hpp"
+#include "geometry/shapes.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace contact_test {
+
+using geometry::Mesh;
+using geometry::Vec3;
+
+inline std::vector<double> flat(const std::vector<Vec3>& p) {
+  std::vector<double> x(3 * p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int c = 0; c < 3; ++c) x[3 * i + c] = p[i][c];
+  return x;
+}
+
+// Appends mesh b to mesh a (node indices of b shifted).
+inline Mesh merge(const Mesh& a, const Mesh& b) {
+  Mesh m;
+  m.positions = a.positions;
+  m.triangles = a.triangles;
+  const int off = a.num_nodes();
+  for (const auto& p : b.positions) m.positions.push_back(p);
+  for (auto t : b.triangles) m.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  return m;
+}
+
+// Two n x n sheets of cell size l: the first in z = 0, the second rotated by a random angle
+// about z, shifted and lifted to z ~ 0.5 h with random z noise +-0.3 h (both sheets also get
+// in-plane noise 0.1 l), so that many point-triangle and edge-edge pairs are active.
+inline Mesh two_overlapping_sheets(int n, double l, double h, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Mesh a = geometry::make_structured_rectangle(n * l, n * l, n, n);
+  Mesh b = a;
+  for (auto& p : a.positions) p += Vec3(0.1 * l * u(gen), 0.1 * l * u(gen), 0.3 * h * u(gen));
+  const double angle = 0.3 + 0.5 * (u(gen) + 1);
+  const Eigen::AngleAxisd rot(angle, Vec3::UnitZ());
+  const Vec3 centre(0.5 * n * l, 0.5 * n * l, 0);
+  const Vec3 shift = centre - rot * centre + Vec3(0.37 * l, 0.21 * l, 0.5 * h);
+  for (auto& p : b.positions)
+    p = rot * p + shift + Vec3(0.1 * l * u(gen), 0.1 * l * u(gen), 0.3 * h * u(gen));
+  return merge(a, b);
+}
+
+// A unit sheet of cells of size l crumpled: Z-folded into 4 layers along x (fold lines every
+// 0.25) and 2 layers along y (fold line at 0.5), the 8 layers 0.6 h apart, then shaken by
+// +-0.2 l in plane and +-0.4 h out of plane: layers far apart in the mesh graph lie within h*
+// of each other everywhere, with every orientation of crossing edges.
+inline std::vector<double> crumpled_positions(const Mesh& sheet, double l, double h, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto zigzag = [](double s, double w, int& layer) {
+    layer = std::min(static_cast<int>(std::floor(s / w)), static_cast<int>(std::lround(1.0 / w)) - 1);
+    const double frac = s / w - layer;
+    return w * (layer % 2 == 0 ? frac : 1 - frac);
+  };
+  std::vector<Vec3> p = sheet.positions;
+  for (auto& q : p) {
+    int lx = 0, ly = 0;
+    const double x = zigzag(q.x(), 0.25, lx), y = zigzag(q.y(), 0.5, ly);
+    q = Vec3(x + 0.2 * l * u(gen), y + 0.2 * l * u(gen), 0.6 * h * (lx + 4 * ly) + 0.4 * h * u(gen));
+  }
+  return flat(p);
+}
+
+}  // namespace contact_test
