@@ -1,6 +1,7 @@
 #include "apps/run_driver.hpp"
 
 #include "apps/gas_scene.hpp"
+#include "contact/contact_model.hpp"
 #include "apps/mesh_builder.hpp"
 #include "geometry/dxf_writer.hpp"
 #include "geometry/vtu_writer.hpp"
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -69,6 +71,21 @@ PreparedRun prepare_run(const Scene& scene) {
   }
   run.dt_bound = springmass::stable_time_step(run.mesh, scene.membrane.material);
   run.dt = scene.time.dt > 0 ? scene.time.dt : scene.time.dt_safety * run.dt_bound;
+  if (scene.has_contact) {
+    // Penalty stiffness: the scene's, or physics.md's E t A / l^2 capped by the stability bound
+    // 0.25 m_min / dt^2 (the default is ~4x the bound at the membrane's own step).
+    const auto masses = springmass::lumped_masses(run.mesh, scene.membrane.material.density * scene.membrane.material.thickness);
+    const double k_stable = contact::stable_stiffness(masses, run.dt);
+    if (run.scene.contact.stiffness <= 0)
+      run.scene.contact.stiffness = std::min(k_stable, contact::default_stiffness(run.mesh, scene.membrane.material.youngs_modulus,
+                                                                                   scene.membrane.material.thickness));
+    else if (run.scene.contact.stiffness > k_stable && !scene.time.allow_unstable_dt)
+      throw SceneError(scene.file, "contact.stiffness",
+                       std::to_string(run.scene.contact.stiffness) + " N/m exceeds the stable penalty 0.25 m_min/dt^2 = " +
+                           std::to_string(k_stable) + " N/m at dt = " + std::to_string(run.dt) + " s");
+    if (scene.contact.thickness < scene.membrane.material.thickness)
+      throw SceneError(scene.file, "contact.thickness", "must be at least the film thickness (physics.md §2: h* >= t)");
+  }
   if (run.dt > run.dt_bound && !scene.time.allow_unstable_dt) {
     std::ostringstream msg;
     msg << std::setprecision(4) << run.dt << " s exceeds the stable bound " << run.dt_bound
@@ -173,6 +190,18 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     reg = sim.add_pressure_region(region);
   }
 
+  std::unique_ptr<contact::ContactModel> contact_model;
+  if (sc.has_contact) {
+    contact_model = std::make_unique<contact::ContactModel>(run.mesh, sc.contact);
+    std::vector<double> m = sim.masses();
+    for (const FixedSpec& f : sc.fixed)
+      if (f.components[0] && f.components[1] && f.components[2])
+        for (int node : run.mesh.node_groups.at(f.group)) m[node] = std::numeric_limits<double>::infinity();
+    contact_model->set_masses(m);
+    contact::ContactModel* cm = contact_model.get();
+    sim.set_extra_forces([cm](const double* x, const double* v, double* f) { cm->add_forces(x, v, f); });
+  }
+
   // Probes: single-node groups (e.g. the disc's "centre") get displacement columns.
   std::vector<std::pair<std::string, int>> probes;
   for (const auto& [name, nodes] : run.mesh.node_groups)
@@ -198,6 +227,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   hist << "time,step,kinetic_energy,strain_energy,external_work,damping_dissipation,energy_balance_error,"
           "gauge_pressure,volume,residual,max_displacement";
   for (int j = 0; j < n_comp; ++j) hist << ",p_gauge_" << sc.gas.compartments[j].name << ",V_" << sc.gas.compartments[j].name;
+  if (contact_model) hist << ",contact_pairs,penalty_energy,max_penetration";
   for (const auto& p : probes) hist << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
   hist << "\n" << std::setprecision(10);
 
@@ -210,6 +240,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   std::string status = "finished", message;
   double residual = std::nan("");
   int steady_checks = 0;
+  double max_penetration = 0;
   const auto wall0 = clock::now();
   auto last_progress = wall0;
 
@@ -233,6 +264,11 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
       for (int j = 0; j < n_comp; ++j)
         hist << "," << sim.pressure_region(j).gauge_pressure << ","
              << springmass::enclosed_volume(sim.pressure_region(j).triangles, v.x);
+      if (contact_model) {
+        const auto& cs = contact_model->stats();
+        hist << "," << cs.active_pairs() << "," << cs.penalty_energy << "," << cs.max_penetration;
+        max_penetration = std::max(max_penetration, cs.max_penetration);
+      }
       for (const auto& p : probes)
         for (int c = 0; c < 3; ++c) hist << "," << v.x[3 * p.second + c] - run.mesh.positions[p.second][c];
       hist << "\n";
@@ -345,6 +381,12 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     summary["volume_" + name] = springmass::enclosed_volume(sim.pressure_region(j).triangles, xf.data());
     summary["deployed_volume_" + name] = sc.gas.compartments[j].deployed_volume;
     summary["gauge_pressure_" + name] = sim.pressure_region(j).gauge_pressure;
+  }
+  if (contact_model) {
+    summary["contact_stiffness"] = sc.contact.stiffness;
+    summary["contact_thickness"] = sc.contact.thickness;
+    summary["contact_max_penetration_sampled"] = max_penetration;
+    summary["contact_work"] = sim.energy().contact_work;
   }
   if (gas_integ) {
     summary["gas_events"] = nlohmann::json::array();

@@ -150,6 +150,29 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     }
     m.finish();
   }
+  if (top.has("contact")) {
+    Section m = top.section("contact");
+    auto& c = sc.contact;
+    c.thickness = m.required_number("thickness");
+    c.stiffness = m.number("stiffness", 0);
+    c.damping_ratio = m.number("damping_ratio", 0.5);
+    c.friction = m.number("friction", 0);
+    c.friction_velocity = m.number("friction_velocity", c.friction_velocity);
+    c.inside_tolerance = m.number("inside_tolerance", c.inside_tolerance);
+    const double rings = m.number("exclude_rings", 0);
+    if (rings != std::floor(rings)) m.fail("exclude_rings", "must be a whole number");
+    c.exclude_rings = static_cast<int>(rings);
+    c.cell_factor = m.number("cell_factor", c.cell_factor);
+    try {
+      c.validate();
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      const auto colon = what.find(": ");
+      m.fail(what.substr(std::string("contact.").size(), colon - std::string("contact.").size()), what.substr(colon + 2));
+    }
+    m.finish();
+    sc.has_contact = true;
+  }
   {
     Section m = top.section("damping");
     sc.damping_alpha = m.number("alpha", 0);

@@ -3,6 +3,7 @@
 // Parsing is strict: unknown keys, wrong types, missing required keys and out-of-range values
 // raise SceneError naming the file and the key.
 
+#include "contact/params.hpp"
 #include "gas/integrators.hpp"
 #include "gas/network.hpp"
 #include "springmass/membrane.hpp"
@@ -72,6 +73,8 @@ struct Scene {
   gas::NetworkSpec gas;             // compartments named like the mesh's compartments
   gas::IntegratorSettings integrator;
   std::vector<FixedSpec> fixed;
+  bool has_contact = false;          // a "contact" section: penalty self-contact (physics.md §2)
+  contact::ContactParams contact;    // stiffness 0 in the scene = automatic (see prepare_run)
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
   TimeSpec time;
