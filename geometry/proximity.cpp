@@ -96,9 +96,20 @@ double sq(const Segment& a, const Triangle& b) {
     d = std::min(d, CGAL::squared_distance(a, Segment(b.vertex(k), b.vertex(k + 1))));
   return d;
 }
+// Two disjoint triangles: their distance is attained between a vertex of one and the other
+// triangle, or between two edges (6 point-triangle + 9 segment-segment distances). CGAL 5.5's
+// squared_distance(Triangle_3, Triangle_3) returned 0 for two disjoint coplanar cap triangles
+// 1.7 mm apart (found by case fold_no_intersection at --full), so it is not used.
 double sq(const Triangle& a, const Triangle& b) {
   if (CGAL::do_intersect(a, b)) return 0.0;
-  return CGAL::squared_distance(a, b);
+  double d = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    d = std::min(d, CGAL::squared_distance(a.vertex(k), b));
+    d = std::min(d, CGAL::squared_distance(b.vertex(k), a));
+    const Segment ea(a.vertex(k), a.vertex(k + 1));
+    for (int m = 0; m < 3; ++m) d = std::min(d, CGAL::squared_distance(ea, Segment(b.vertex(m), b.vertex(m + 1))));
+  }
+  return d;
 }
 template <class A, class B>
 double sq(const A& a, const B& b) {  // the remaining orders

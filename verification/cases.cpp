@@ -7,6 +7,10 @@ CaseResult hencky_case(const CaseContext&);
 CaseResult capped_cylinder_case(const CaseContext&);
 CaseResult timestep_stability_case(const CaseContext&);
 CaseResult gas_blowdown_case(const CaseContext&);
+CaseResult fold_volumes_case(const CaseContext&);
+CaseResult fold_isometry_case(const CaseContext&);
+CaseResult fold_no_intersection_case(const CaseContext&);
+CaseResult fold_antenna_envelope_case(const CaseContext&);
 CaseResult gas_filling_case(const CaseContext&);
 CaseResult gas_conservation_case(const CaseContext&);
 CaseResult gas_orders_case(const CaseContext&);
@@ -20,6 +24,10 @@ const std::vector<CaseInfo>& all_cases() {
       {"hencky", "clamped disc under pressure vs Hencky's exact solution (mesh convergence)", hencky_case},
       {"capped_cylinder", "closed cylinder under pressure vs p r / t and p r / 2t", capped_cylinder_case},
       {"timestep_stability", "time-step sweep on the Hencky disc vs the stable bound", timestep_stability_case},
+      {"fold_volumes", "reference compartment volumes (tube, torus, lens) converge at 2nd order", fold_volumes_case},
+      {"fold_isometry", "fold maps isometric outside fold zones, circumference kept (Eq 34-35); torus strain reported", fold_isometry_case},
+      {"fold_no_intersection", "folded meshes: 0 intersecting pairs, non-adjacent distance >= h*", fold_no_intersection_case},
+      {"fold_antenna_envelope", "stowed antenna inside the paper's cylinder r = 2 m, h = 2.6 m", fold_antenna_envelope_case},
       {"gas_blowdown", "choked blow-down of a rigid tank vs the closed form", gas_blowdown_case},
       {"gas_filling", "adiabatic filling of an evacuated tank: T -> k T_s", gas_filling_case},
       {"gas_conservation", "closed network conserves mass and energy (every integrator)", gas_conservation_case},
