@@ -171,7 +171,7 @@ MeshScene load_mesh_scene(const std::string& path) {
   }
   if (top.has("fold")) sc.fold = top.raw("fold");
   for (const char* run_key : {"material", "membrane", "pressure", "boundary", "damping", "time", "output", "solver",
-                              "gas", "integrator"})
+                              "gas", "integrator", "contact"})
     if (top.has(run_key)) top.raw(run_key);  // belongs to `inflate run`; not read here
   top.finish();
   return sc;
