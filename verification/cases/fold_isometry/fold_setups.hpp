@@ -33,10 +33,10 @@ inline double tube_edge_length(bool full) { return full ? 1.0e-3 : 2.0e-3; }
 // Layer gap (= lens thickness) of the flattened tubes [m]. Near a lens tip the two arcs close at
 // the angle ~ 2 g / (pi r / 2); non-adjacent wall triangles one node away from a tip are then about
 // 8 g / n_sectors apart, so g must grow with the number of sectors n to keep >= h*:
-// g >= n h* / 8, taken with a factor 2 margin.
+// g >= n h* / 8, taken with a factor 4 margin (a factor 2 left 0.95 h* at --full, h = 1 mm).
 inline double tube_layer_gap(const geometry::Mesh& tube, double h_star) {
   const double n = static_cast<double>(geometry::node_group(tube, "start_rim").size());  // sectors
-  return std::max(1e-3, 2.0 * n * h_star / 8.0);
+  return std::max(1e-3, 4.0 * n * h_star / 8.0);
 }
 
 // Bend radius of the tube Z-folds [m], fixed (= r) instead of the automatic 10 x lens thickness:
