@@ -125,7 +125,7 @@ Mesh make_capped_cylinder(double radius, double length, double edge_length, bool
     for (int k = 0; k < 2; ++k)
       for (int i = 0; i < 4; ++i) geo::mesh::setTransfiniteCurve(arc[k][i], n_theta);
     for (int i = 0; i < 4; ++i) geo::mesh::setTransfiniteCurve(line[i], n_z);
-    for (int w : walls) geo::mesh::setTransfiniteSurface(w, "Alternate");
+    for (int w : walls) geo::mesh::setTransfiniteSurface(w, "Left");  // uniform diagonals: every node of valence 6
     geo::synchronize();
     set_uniform_meshing_options(h);
     gmsh::model::mesh::generate(2);
