@@ -4,8 +4,13 @@
 // median time per call, the broad/narrow split, the growth exponent (least-squares slope of
 // log time vs log triangles) and the ratio to the membrane internal-force evaluation
 // (springmass::Membrane::add_internal_forces, Green, no wrinkling) of the same mesh.
+// Verlet-list variant (ContactParams::skin = SKIN h*, default 0.5): the nodes move every call,
+// either by a random walk (each node by a random vector of length 0.01 h* per call) or by a
+// drift (each node along its own random direction at 0.01 h* per call, reversing every 100
+// calls); reported: the mean (amortised) time per call including the rebuilds, the number of
+// calls per rebuild and the ratio to the internal force.
 // One thread. Not a test: timings never pass or fail.
-// Usage: bench_contact [--quick] [--cell CELL_FACTOR (default 1)]
+// Usage: bench_contact [--quick] [--cell CELL_FACTOR (default 1)] [--skin SKIN (units of h*, default 0.5)]
 
 #include "contact/contact_model.hpp"
 #include "geometry/shapes.hpp"
@@ -66,10 +71,11 @@ double slope(const std::vector<double>& n, const std::vector<double>& t) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  double cell_factor = 1.0;
+  double cell_factor = 1.0, skin_factor = 0.5;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--cell") == 0 && i + 1 < argc) cell_factor = std::atof(argv[++i]);
+    if (std::strcmp(argv[i], "--skin") == 0 && i + 1 < argc) skin_factor = std::atof(argv[++i]);
   }
   const int layers = 4;
   const std::vector<int> targets = quick ? std::vector<int>{1000, 10000}
@@ -79,9 +85,10 @@ int main(int argc, char** argv) {
   for (const double spacing_factor : {0.8, 3.0}) {
     std::printf("\nlayer spacing %.1f h* (%s)\n", spacing_factor, spacing_factor < 1 ? "touching" : "apart");
     std::printf("| triangles | active pt | active ee | candidates / tri | contact [ms] | broad [ms] | narrow [ms] "
-                "| ns / tri | internal force [ms] | contact / internal |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-    std::vector<double> ns, ts, ratios;
+                "| ns / tri | internal force [ms] | contact / internal | skin: stored / tri | walk [ms] | calls / rebuild "
+                "| drift [ms] | calls / rebuild | skin rebuild [ms] | walk / internal | drift / internal |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::vector<double> ns, ts, ratios, ts_walk, ratios_skin;
     for (int target : targets) {
       const int n = std::max(2, static_cast<int>(std::lround(std::sqrt(target / (2.0 * layers)))));
       const double l = 1.0 / n, h = 0.5 * l;
@@ -125,17 +132,65 @@ int main(int argc, char** argv) {
             membrane.add_internal_forces(x.data(), f.data());
           },
           std::max(5, std::min(2000, static_cast<int>(target_seconds / 2 / std::max(tc / 20, 1e-8)))));
-      const auto& s = model.stats();
+      const contact::ContactStats s = model.stats();
       const double nt = ref.num_triangles();
-      std::printf("| %d | %d | %d | %.1f | %.3f | %.3f | %.3f | %.0f | %.4f | %.1f |\n", ref.num_triangles(),
-                  s.point_triangle_pairs, s.edge_edge_pairs,
+      // Verlet list with moving nodes: mean time per call (rebuilds included), calls per rebuild
+      double skin_ms[2], per_rebuild[2], rebuild_ms = 0, stored_per_tri = 0;
+      for (int motion = 0; motion < 2; ++motion) {
+        contact::ContactParams ps = p;
+        ps.skin = skin_factor * h;
+        contact::ContactModel sk(ref, ps);
+        sk.set_masses(springmass::lumped_masses(ref, mm.material.density * mm.material.thickness));
+        std::vector<double> y = x;
+        // pool of random unit vectors; node i uses pool[(i + offset) % pool] (offset random per call)
+        const int pool = ref.num_nodes() + 1021;
+        std::vector<double> dir(3 * pool);
+        std::normal_distribution<double> g(0, 1);
+        for (int i = 0; i < pool; ++i) {
+          double a = g(gen), b = g(gen), c = g(gen);
+          const double len = std::sqrt(a * a + b * b + c * c);
+          dir[3 * i] = a / len, dir[3 * i + 1] = b / len, dir[3 * i + 2] = c / len;
+        }
+        const double step = 0.01 * h;
+        const int calls = std::max(100, std::min(1000, static_cast<int>((quick ? 40 : 150) * once / std::max(tc, 1e-7))));
+        sk.add_forces(y.data(), v.data(), f.data());  // first build, buffers grow
+        const long r0 = sk.broad_phase_rebuilds();
+        double total = 0, rebuild_total = 0;
+        std::uniform_int_distribution<int> off(0, pool - 1);
+        for (int c = 0; c < calls; ++c) {
+          const int o = motion == 0 ? off(gen) : 0;
+          const double sgn = motion == 0 ? 1.0 : ((c / 100) % 2 == 0 ? 1.0 : -1.0);
+          for (int i = 0; i < ref.num_nodes(); ++i) {
+            const int j = (i + o) % pool;
+            for (int m = 0; m < 3; ++m) y[3 * i + m] += sgn * step * dir[3 * j + m];
+          }
+          const auto t0 = clock_type::now();
+          sk.add_forces(y.data(), v.data(), f.data());
+          total += std::chrono::duration<double>(clock_type::now() - t0).count();
+          if (sk.stats().broad_phase_rebuilt) rebuild_total += sk.stats().broad_phase_seconds;
+        }
+        skin_ms[motion] = 1e3 * total / calls;
+        const long rebuilds = sk.broad_phase_rebuilds() - r0;
+        per_rebuild[motion] = rebuilds > 0 ? static_cast<double>(calls) / rebuilds : static_cast<double>(calls);
+        if (motion == 0)
+          stored_per_tri = (sk.stats().stored_point_triangle_candidates + sk.stats().stored_edge_edge_candidates) /
+                           static_cast<double>(ref.num_triangles());
+        if (motion == 1) rebuild_ms = rebuilds > 0 ? 1e3 * rebuild_total / rebuilds : 0.0;
+      }
+      std::printf("| %d | %d | %d | %.1f | %.3f | %.3f | %.3f | %.0f | %.4f | %.1f | %.1f | %.3f | %.0f | %.3f | %.0f | %.3f | %.1f | %.1f |\n",
+                  ref.num_triangles(), s.point_triangle_pairs, s.edge_edge_pairs,
                   (s.point_triangle_candidates + s.edge_edge_candidates) / nt, 1e3 * tc, 1e3 * broad, 1e3 * narrow,
-                  1e9 * tc / nt, 1e3 * ti, tc / ti);
+                  1e9 * tc / nt, 1e3 * ti, tc / ti, stored_per_tri, skin_ms[0], per_rebuild[0], skin_ms[1], per_rebuild[1], rebuild_ms,
+                  1e-3 * skin_ms[0] / ti, 1e-3 * skin_ms[1] / ti);
       ns.push_back(nt), ts.push_back(tc), ratios.push_back(tc / ti);
+      ts_walk.push_back(1e-3 * skin_ms[0]), ratios_skin.push_back(1e-3 * skin_ms[0] / ti);
     }
     std::printf("growth exponent (fit of log time vs log triangles): %.3f; contact / internal-force ratio %.1f - %.1f\n",
                 slope(ns, ts), *std::min_element(ratios.begin(), ratios.end()),
                 *std::max_element(ratios.begin(), ratios.end()));
+    std::printf("skin %.2f h*, random walk: growth exponent %.3f; contact / internal-force ratio %.1f - %.1f\n",
+                skin_factor, slope(ns, ts_walk), *std::min_element(ratios_skin.begin(), ratios_skin.end()),
+                *std::max_element(ratios_skin.begin(), ratios_skin.end()));
   }
   return 0;
 }

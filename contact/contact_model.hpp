@@ -11,8 +11,11 @@
 //
 // Precompute/evaluate split: the constructor takes the connectivity (mesh.triangles and the
 // node count; positions come with every call), builds the unique edge list and, for
-// exclude_rings > 0, the ring neighbourhoods. add_forces() rebuilds the broad phase from the
-// given positions every call and allocates nothing once its buffers have grown to the size the
+// exclude_rings > 0, the ring neighbourhoods. With skin = 0 (default) add_forces() rebuilds the
+// broad phase from the given positions every call; with skin > 0 it keeps a Verlet candidate
+// list built with boxes inflated by h* + skin and rebuilds it only when some node has moved by
+// more than skin/2 (along some axis) since the last rebuild, with identical results
+// (contact/README.md §5). It allocates nothing once its buffers have grown to the size the
 // configuration needs.
 
 #include "contact/kernels.hpp"
@@ -51,9 +54,18 @@ struct ContactStats {
   // outside the excluded rings).
   std::size_t point_triangle_candidates = 0;
   std::size_t edge_edge_candidates = 0;
-  double cell_size = 0;             // hash cell edge [m] (0 for brute force)
-  double broad_phase_seconds = 0;   // boxes, hash build and queries [s]
-  double narrow_phase_seconds = 0;  // proximity tests and forces [s]
+  double cell_size = 0;             // hash cell edge [m] of the last rebuild (0 for brute force)
+  double broad_phase_seconds = 0;   // displacement check, boxes, hash build and queries [s]
+  double narrow_phase_seconds = 0;  // box filter of stored candidates, proximity tests, forces [s]
+  // Verlet list (skin > 0; with skin = 0 every call rebuilds and the stored list is the
+  // candidate list above).
+  bool broad_phase_rebuilt = false;  // this call rebuilt the candidate list
+  double max_displacement = 0;       // max over nodes and axes of |x - x_rebuild| [m] (before a rebuild)
+  std::size_t stored_point_triangle_candidates = 0;  // pairs in the stored list (boxes + skin)
+  std::size_t stored_edge_edge_candidates = 0;
+  // the last rebuild indexed the nodes in the spatial hash (bounding box too sparse for the
+  // dense grid) instead of the uniform grid
+  bool used_hash_fallback = false;
   int active_pairs() const { return point_triangle_pairs + edge_edge_pairs; }
 };
 
@@ -66,7 +78,8 @@ class ContactModel {
   // Nodal masses [kg], #nodes, each > 0 (+infinity for a fixed node); needed if
   // damping_ratio > 0. Throws std::invalid_argument for a wrong size or a non-positive mass.
   void set_masses(const std::vector<double>& nodal_masses);
-  void set_params(const ContactParams& params);  // validated; exclude_rings must not change
+  // Validated; exclude_rings must not change. Invalidates the candidate list.
+  void set_params(const ContactParams& params);
   const ContactParams& params() const { return params_; }
 
   // f += contact forces at positions x [m] and velocities v [m/s] (#nodes*3 each; v may be
@@ -74,15 +87,33 @@ class ContactModel {
   // Throws std::logic_error if damping_ratio > 0, v is given and set_masses was not called.
   void add_forces(const double* x, const double* v, double* f);
 
+  // Forces a rebuild of the candidate list at the next add_forces() call (needed only if the
+  // caller wants a rebuild for its own reasons; the skin criterion is checked every call).
+  void invalidate_candidates() { candidates_valid_ = false; }
+  // Number of broad-phase rebuilds so far (= number of add_forces() calls when skin = 0).
+  long broad_phase_rebuilds() const { return rebuilds_; }
+
   const ContactStats& stats() const { return stats_; }
   const std::vector<ActivePair>& active_pairs() const { return active_; }
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }  // unique, i < j
   int num_nodes() const { return num_nodes_; }
 
  private:
-  void broad_phase_hash(const double* x);
-  void broad_phase_brute(const double* x);
-  void compute_boxes(const double* x);
+  struct PtCandidate {
+    int node, triangle;
+    int tri[3];  // the triangle's nodes (saves an indirection in the narrow phase)
+  };
+  struct EeCandidate {
+    int first, second;  // edge indices, first < second
+    int p[2], q[2];     // their nodes
+  };
+  template <bool Filter>
+  void narrow_phase(const double* x, const double* v, double* f);
+  void rebuild_candidates(const double* x, double inflation);
+  void broad_phase_hash(const double* x, double inflation);
+  void broad_phase_brute(const double* x, double inflation);
+  void compute_boxes(const double* x, double inflation);
+  double displacement_since_rebuild(const double* x) const;
   bool excluded_node_triangle(int a, int t) const;
   bool excluded_edge_edge(int e, int g) const;
   bool within_rings(int a, int b) const;
@@ -99,10 +130,14 @@ class ContactModel {
   std::vector<Box> tri_boxes_, edge_boxes_;
   std::vector<double> edge_mid_;  // #edges*3 edge midpoints [m]
   double edge_half_extent_[3] = {0, 0, 0};  // largest half extent of an edge box per axis [m]
-  SpatialHash node_hash_, edge_hash_;
-  std::vector<std::uint64_t> node_stamp_, edge_stamp_;
-  std::uint64_t stamp_ = 0;
-  std::vector<std::array<int, 2>> pt_candidates_, ee_candidates_;
+  UniformGrid node_grid_, edge_grid_;
+  SpatialHash node_hash_, edge_hash_;  // fallback for sparse configurations
+  std::vector<PtCandidate> pt_candidates_;
+  std::vector<EeCandidate> ee_candidates_;
+  // Verlet list state (skin > 0)
+  std::vector<double> x_rebuild_;  // positions at the last rebuild
+  bool candidates_valid_ = false;
+  long rebuilds_ = 0;
   std::vector<ActivePair> active_;
   ContactStats stats_;
 };

@@ -38,13 +38,23 @@ struct ContactParams {
   // by one edge, and so on.
   int exclude_rings = 0;
   BroadPhase broad_phase = BroadPhase::spatial_hash;
-  // [-], > 0: hash cell edge = cell_factor * max(h*, mean current edge length).
+  // [-], > 0: hash cell edge = cell_factor * max(h* + skin, mean current edge length).
   double cell_factor = 1.0;
+  // s [m], >= 0: Verlet skin of the candidate list (contact/README.md §5). 0 (default): the
+  // broad phase is rebuilt every add_forces() call. > 0: candidate pairs are collected with the
+  // boxes inflated by h* + s and reused (only the narrow phase runs) until some node has moved
+  // by more than s/2 along some axis since the last rebuild; the result is identical to
+  // rebuilding every call (same candidates and active pairs, forces equal up to summation
+  // order). Recommended: recommended_skin(h*) = 0.5 h*.
+  double skin = 0;
 
   // Throws std::invalid_argument "contact.<key>: <problem> (got <value>)" for the first
   // out-of-range value.
   void validate() const;
 };
+
+// The recommended Verlet skin, 0.5 h* [m] (ContactParams::skin).
+inline double recommended_skin(double thickness) { return 0.5 * thickness; }
 
 // k_p = E t A / l^2 [N/m] (physics.md §2): E [Pa], t [m], A mean triangle area [m^2], l mean
 // edge length [m]. Throws std::invalid_argument if any argument is <= 0 or not finite.

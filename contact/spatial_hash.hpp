@@ -50,6 +50,33 @@ class SpatialHash {
         }
   }
 
+  // Same, but every point inside box is reported exactly once: a point is reported only while
+  // the query visits its own cell (the cell index is recomputed from the stored coordinates with
+  // the same floor(x / cell) as build(), so the test is exact), which drops the duplicates of
+  // shared buckets and the points of colliding cells without a per-item stamp array. The box
+  // test is branch-free (the outcome is unpredictable).
+  template <class F>
+  void query_once(const Box& box, F&& visit) const {
+    std::int64_t lo[3], hi[3];
+    for (int m = 0; m < 3; ++m) {
+      lo[m] = cell_index(box.lo[m]);
+      hi[m] = cell_index(box.hi[m]);
+    }
+    for (std::int64_t ix = lo[0]; ix <= hi[0]; ++ix)
+      for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy)
+        for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz) {
+          const std::uint32_t b = bucket(ix, iy, iz);
+          const Entry* e = entries_.data() + start_[b];
+          const Entry* end = entries_.data() + start_[b + 1];
+          for (; e != end; ++e) {
+            const bool in = (e->p[0] >= box.lo[0]) & (e->p[0] <= box.hi[0]) & (e->p[1] >= box.lo[1]) &
+                            (e->p[1] <= box.hi[1]) & (e->p[2] >= box.lo[2]) & (e->p[2] <= box.hi[2]);
+            if (in && cell_index(e->p[0]) == ix && cell_index(e->p[1]) == iy && cell_index(e->p[2]) == iz)
+              visit(e->item);
+          }
+        }
+  }
+
   double cell_size() const { return cell_; }
   std::size_t num_entries() const { return entries_.size(); }
   std::size_t num_buckets() const { return start_.empty() ? 0 : start_.size() - 1; }
@@ -72,6 +99,66 @@ class SpatialHash {
   std::vector<std::uint32_t> start_;         // #buckets + 1
   std::vector<std::uint32_t> point_bucket_;  // #items
   std::vector<Entry> entries_;               // #items, sorted by bucket
+};
+
+// Dense uniform grid of points over their bounding box (the default broad phase of the contact
+// model). Cells are numbered x fastest and filled by a counting sort, so the cells of one x-row
+// of a query box are one contiguous range of entries: a query visits (#y cells) x (#z cells)
+// ranges instead of one hash bucket per cell, with no duplicates and no hashing. build() refuses
+// (returns false) when the grid would need more than max_cells cells (sparse point sets: use
+// SpatialHash). Buffers keep their capacity.
+class UniformGrid {
+ public:
+  // points: #items x 3 coordinates [m]; cell_size [m] > 0 (finite). Returns false, leaving the
+  // grid empty, if the bounding box needs more than max_cells cells of that size.
+  bool build(const double* points, std::size_t num_items, double cell_size, std::size_t max_cells);
+
+  // Calls visit(item) exactly once for each point inside box (closed).
+  template <class F>
+  void query(const Box& box, F&& visit) const {
+    if (entries_.empty()) return;
+    std::int64_t lo[3], hi[3];
+    for (int m = 0; m < 3; ++m) {
+      if (box.hi[m] < bb_lo_[m] || box.lo[m] > bb_hi_[m] || !(box.lo[m] <= box.hi[m])) return;
+      lo[m] = clamped_index(box.lo[m], m);
+      hi[m] = clamped_index(box.hi[m], m);
+    }
+    for (std::int64_t iz = lo[2]; iz <= hi[2]; ++iz)
+      for (std::int64_t iy = lo[1]; iy <= hi[1]; ++iy) {
+        const std::int64_t row = (iz * dims_[1] + iy) * dims_[0];
+        const Entry* e = entries_.data() + start_[row + lo[0]];
+        const Entry* end = entries_.data() + start_[row + hi[0] + 1];
+        for (; e != end; ++e) {
+          const bool in = (e->p[0] >= box.lo[0]) & (e->p[0] <= box.hi[0]) & (e->p[1] >= box.lo[1]) &
+                          (e->p[1] <= box.hi[1]) & (e->p[2] >= box.lo[2]) & (e->p[2] <= box.hi[2]);
+          if (in) visit(e->item);
+        }
+      }
+  }
+
+  double cell_size() const { return cell_; }
+  std::size_t num_cells() const { return start_.empty() ? 0 : start_.size() - 1; }
+
+ private:
+  struct Entry {
+    double p[3];
+    int item;
+  };
+  // floor((x - lo) / cell) clamped to [0, dims - 1]; monotone in x, so a point inside a box lies
+  // in a cell between the box's clamped corner cells.
+  std::int64_t clamped_index(double x, int m) const {
+    const double t = (x - bb_lo_[m]) * inv_cell_;
+    if (!(t > 0)) return 0;
+    if (t >= static_cast<double>(dims_[m] - 1)) return dims_[m] - 1;
+    return static_cast<std::int64_t>(t);
+  }
+
+  double cell_ = 1, inv_cell_ = 1;
+  double bb_lo_[3] = {0, 0, 0}, bb_hi_[3] = {0, 0, 0};
+  std::int64_t dims_[3] = {1, 1, 1};
+  std::vector<std::uint32_t> start_;        // #cells + 1
+  std::vector<std::uint32_t> point_cell_;   // #items
+  std::vector<Entry> entries_;              // #items, sorted by cell
 };
 
 }  // namespace contact

@@ -1,0 +1,220 @@
+// The Verlet (skin) candidate list: over a moving crumpled sheet the skin model finds the same
+// candidates and active pairs and the same forces (1e-12) as the model that rebuilds the broad
+// phase every call, rebuilds only when a node has moved by more than skin/2 since the last
+// rebuild, and rebuilds on request (invalidate_candidates, set_params). Also the uniform grid
+// (each point inside a query box exactly once).
+#include "contact/contact_model.hpp"
+#include "contact_test_support.hpp"
+
+#include <boost/test/unit_test.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <tuple>
+#include <vector>
+
+using contact::ContactModel;
+using contact::ContactParams;
+using geometry::Mesh;
+
+namespace {
+
+using PairKey = std::tuple<int, int, int>;  // kind, first, second
+
+std::vector<PairKey> sorted_pairs(const ContactModel& m) {
+  std::vector<PairKey> out;
+  for (const auto& a : m.active_pairs()) out.emplace_back(static_cast<int>(a.kind), a.first, a.second);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double max_abs(const std::vector<double>& a) {
+  double m = 0;
+  for (double v : a) m = std::max(m, std::abs(v));
+  return m;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(contact_verlet)
+
+BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
+  const int n = 12;  // 288 triangles
+  const double l = 1.0 / n, h = 0.4 * l;
+  const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
+  for (int rings : {0, 2}) {
+    for (auto bp : {contact::BroadPhase::spatial_hash, contact::BroadPhase::brute_force}) {
+      std::vector<double> x = contact_test::crumpled_positions(sheet, l, h, 7 + rings);
+      std::mt19937 gen(11);
+      std::uniform_real_distribution<double> u(-1, 1);
+      std::vector<double> v(x.size()), mass(sheet.num_nodes());
+      for (double& q : v) q = 0.05 * u(gen);
+      for (double& q : mass) q = 1e-3 * (1.5 + u(gen));
+      ContactParams p;
+      p.thickness = h;
+      p.stiffness = 2e3;
+      p.damping_ratio = 0.6;
+      p.friction = 0.3;
+      p.exclude_rings = rings;
+      p.broad_phase = bp;
+      ContactModel every(sheet, p);
+      p.skin = contact::recommended_skin(h);
+      ContactModel skin(sheet, p);
+      every.set_masses(mass);
+      skin.set_masses(mass);
+      const int steps = 120;
+      int rebuilt_calls = 0, compared_pairs = 0;
+      std::vector<double> dir(x.size());
+      for (double& q : dir) q = u(gen);
+      for (int s = 0; s < steps; ++s) {
+        // random walk of 0.02 h* per axis plus a drift of 0.01 h* (reversing every 40 calls),
+        // and at call 60 a jump of 0.6 h* of one node (more than skin/2 in one call)
+        const double sgn = (s / 40) % 2 == 0 ? 1.0 : -1.0;
+        for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.02 * h * u(gen) + 0.01 * h * sgn * dir[i];
+        if (s == 60) x[3 * 40 + 2] += 0.6 * h;
+        std::vector<double> fe(x.size(), 0.0), fs(x.size(), 0.0);
+        every.add_forces(x.data(), v.data(), fe.data());
+        const long before = skin.broad_phase_rebuilds();
+        skin.add_forces(x.data(), v.data(), fs.data());
+        const auto& se = every.stats();
+        const auto& ss = skin.stats();
+        BOOST_TEST_CONTEXT("rings " << rings << " broad phase " << static_cast<int>(bp) << " call " << s) {
+          BOOST_TEST(ss.broad_phase_rebuilt == (skin.broad_phase_rebuilds() == before + 1));
+          if (ss.broad_phase_rebuilt) {
+            ++rebuilt_calls;
+            BOOST_TEST((s == 0 || ss.max_displacement > 0.25 * h));
+          } else {
+            BOOST_TEST(ss.max_displacement <= 0.25 * h);
+          }
+          if (s == 60) BOOST_TEST(ss.broad_phase_rebuilt);
+          BOOST_TEST(se.broad_phase_rebuilt);
+          BOOST_TEST(ss.point_triangle_candidates == se.point_triangle_candidates);
+          BOOST_TEST(ss.edge_edge_candidates == se.edge_edge_candidates);
+          BOOST_TEST(ss.stored_point_triangle_candidates >= ss.point_triangle_candidates);
+          BOOST_TEST(ss.stored_edge_edge_candidates >= ss.edge_edge_candidates);
+          BOOST_TEST(se.stored_point_triangle_candidates == se.point_triangle_candidates);
+          BOOST_TEST((sorted_pairs(skin) == sorted_pairs(every)));
+          const double fmax = std::max(max_abs(fe), 1e-300);
+          double dmax = 0;
+          for (std::size_t i = 0; i < fe.size(); ++i) dmax = std::max(dmax, std::abs(fe[i] - fs[i]));
+          BOOST_TEST(dmax <= 1e-12 * fmax);
+          BOOST_TEST(ss.penalty_energy == se.penalty_energy, boost::test_tools::tolerance(1e-12));
+          BOOST_TEST(ss.dissipated_power == se.dissipated_power, boost::test_tools::tolerance(1e-12));
+          BOOST_TEST(ss.max_normal_force == se.max_normal_force, boost::test_tools::tolerance(1e-12));
+          compared_pairs += se.active_pairs();
+        }
+      }
+      BOOST_TEST(every.broad_phase_rebuilds() == steps);
+      BOOST_TEST(rebuilt_calls == skin.broad_phase_rebuilds());
+      BOOST_TEST(rebuilt_calls >= 3);           // it does rebuild (drift 0.01 h*/call, skin/2 = 0.25 h*)
+      BOOST_TEST(rebuilt_calls <= steps / 5);   // ... but rarely
+      BOOST_TEST(compared_pairs > 100 * steps);
+      if (rings == 0 && bp == contact::BroadPhase::spatial_hash)
+        std::printf("[contact] skin 0.5 h*, crumpled sheet moving %d calls: %d rebuilds, %d active pairs per call, "
+                    "stored candidates %zu pt + %zu ee vs %zu + %zu within h*\n",
+                    steps, rebuilt_calls, compared_pairs / steps, skin.stats().stored_point_triangle_candidates,
+                    skin.stats().stored_edge_edge_candidates, skin.stats().point_triangle_candidates,
+                    skin.stats().edge_edge_candidates);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(rebuild_rules) {
+  const int n = 8;
+  const double l = 1.0 / n, h = 0.4 * l;
+  const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
+  std::vector<double> x = contact_test::crumpled_positions(sheet, l, h, 3);
+  std::vector<double> f(x.size(), 0.0);
+  ContactParams p;
+  p.thickness = h;
+  p.damping_ratio = 0;
+  // skin 0 (default): every call rebuilds, no displacement tracking
+  ContactModel every(sheet, p);
+  for (int i = 0; i < 3; ++i) every.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(every.broad_phase_rebuilds() == 3);
+  BOOST_TEST(every.stats().broad_phase_rebuilt);
+  BOOST_TEST(every.stats().max_displacement == 0.0);
+  // skin: first call builds, unchanged positions reuse, a move of just under skin/2 reuses, a
+  // move beyond skin/2 (measured from the last rebuild, not the last call) rebuilds
+  p.skin = 0.5 * h;
+  ContactModel skin(sheet, p);
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 1);
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 1);
+  BOOST_TEST(!skin.stats().broad_phase_rebuilt);
+  BOOST_TEST(skin.stats().active_pairs() == every.stats().active_pairs());
+  x[7] += 0.2 * h;
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 1);
+  BOOST_TEST(skin.stats().max_displacement == 0.2 * h, boost::test_tools::tolerance(1e-9));
+  x[7] += 0.1 * h;  // 0.3 h from the rebuild positions > 0.25 h
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 2);
+  BOOST_TEST(skin.stats().broad_phase_rebuilt);
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 2);
+  // on request
+  skin.invalidate_candidates();
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 3);
+  ContactParams q = p;
+  q.thickness = 1.2 * h;  // new parameters invalidate the list
+  skin.set_params(q);
+  skin.add_forces(x.data(), nullptr, f.data());
+  BOOST_TEST(skin.broad_phase_rebuilds() == 4);
+  // non-finite positions are refused with or without skin
+  std::vector<double> bad = x;
+  bad[5] = std::nan("");
+  BOOST_CHECK_THROW(skin.add_forces(bad.data(), nullptr, f.data()), std::invalid_argument);
+  BOOST_CHECK_THROW(every.add_forces(bad.data(), nullptr, f.data()), std::invalid_argument);
+  // parameter check
+  ContactParams r;
+  r.skin = -1e-3;
+  BOOST_CHECK_THROW(r.validate(), std::invalid_argument);
+  r.skin = std::numeric_limits<double>::infinity();
+  BOOST_CHECK_THROW(r.validate(), std::invalid_argument);
+  BOOST_TEST(contact::recommended_skin(0.2) == 0.1);
+}
+
+BOOST_AUTO_TEST_CASE(uniform_grid_reports_each_point_in_a_box_once) {
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const int n = 2000;
+  std::vector<double> pts(3 * n);
+  for (int i = 0; i < n; ++i) pts[3 * i] = 3 * u(gen), pts[3 * i + 1] = u(gen), pts[3 * i + 2] = 0.1 * u(gen);
+  pts[3] = pts[0], pts[4] = pts[1], pts[5] = pts[2];  // a duplicate point
+  for (double cell : {0.05, 0.3, 5.0}) {
+    contact::UniformGrid grid;
+    BOOST_TEST(grid.build(pts.data(), n, cell, 1u << 22));
+    std::vector<int> hits(n);
+    for (int b = 0; b < 200; ++b) {
+      contact::Box box;
+      for (int m = 0; m < 3; ++m) {
+        const double c = 3.5 * u(gen), w = 0.5 * (u(gen) + 1);
+        box.lo[m] = c - w, box.hi[m] = c + w;
+      }
+      if (b == 0) box.lo[0] = -10, box.hi[0] = 10, box.lo[1] = -10, box.hi[1] = 10, box.lo[2] = -1, box.hi[2] = 1;
+      if (b == 1) box.lo[0] = box.hi[0] = pts[0], box.lo[1] = box.hi[1] = pts[1], box.lo[2] = box.hi[2] = pts[2];
+      std::fill(hits.begin(), hits.end(), 0);
+      grid.query(box, [&](int i) { ++hits[i]; });
+      bool ok = true;
+      for (int i = 0; i < n; ++i) {
+        const double* p = &pts[3 * i];
+        const bool in = p[0] >= box.lo[0] && p[0] <= box.hi[0] && p[1] >= box.lo[1] && p[1] <= box.hi[1] &&
+                        p[2] >= box.lo[2] && p[2] <= box.hi[2];
+        ok = ok && hits[i] == (in ? 1 : 0);
+      }
+      BOOST_TEST_CONTEXT("cell " << cell << " box " << b) { BOOST_TEST(ok); }
+      if (b == 1) BOOST_TEST(hits[0] + hits[1] == 2);
+    }
+  }
+  // too sparse for the cell budget: refused
+  contact::UniformGrid grid;
+  BOOST_TEST(!grid.build(pts.data(), n, 1e-3, 1000));
+  BOOST_TEST(grid.num_cells() == 0u);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
