@@ -163,6 +163,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (rings != std::floor(rings)) m.fail("exclude_rings", "must be a whole number");
     c.exclude_rings = static_cast<int>(rings);
     c.cell_factor = m.number("cell_factor", c.cell_factor);
+    // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); 0.5 h* by default.
+    c.skin = m.number("skin", 0.5 * c.thickness);
     try {
       c.validate();
     } catch (const std::invalid_argument& e) {
