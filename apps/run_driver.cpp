@@ -75,13 +75,17 @@ PreparedRun prepare_run(const Scene& scene) {
     // Penalty stiffness: the scene's, or physics.md's E t A / l^2 capped by the stability bound
     // 0.25 m_min / dt^2 (the default is ~4x the bound at the membrane's own step).
     const auto masses = springmass::lumped_masses(run.mesh, scene.membrane.material.density * scene.membrane.material.thickness);
-    const double k_stable = contact::stable_stiffness(masses, run.dt);
+    // With contact damping the explicit pair damping (lagged velocity, several pairs per node)
+    // lowers the stable penalty: case contact_stability_map measured stability up to 4x (zeta 0),
+    // 0.5x (zeta 0.5) and 0.1x (zeta 1) of 0.25 m_min/dt^2; the usable bound takes that factor.
+    const double zeta = scene.contact.damping_ratio;
+    const double k_stable = contact::stable_stiffness(masses, run.dt) * (zeta <= 0 ? 1.0 : zeta <= 0.5 ? 0.5 : 0.1);
     if (run.scene.contact.stiffness <= 0)
       run.scene.contact.stiffness = std::min(k_stable, contact::default_stiffness(run.mesh, scene.membrane.material.youngs_modulus,
                                                                                    scene.membrane.material.thickness));
     else if (run.scene.contact.stiffness > k_stable && !scene.time.allow_unstable_dt)
       throw SceneError(scene.file, "contact.stiffness",
-                       std::to_string(run.scene.contact.stiffness) + " N/m exceeds the stable penalty 0.25 m_min/dt^2 = " +
+                       std::to_string(run.scene.contact.stiffness) + " N/m exceeds the stable penalty (0.25 m_min/dt^2, reduced for contact damping) = " +
                            std::to_string(k_stable) + " N/m at dt = " + std::to_string(run.dt) + " s");
     if (scene.contact.thickness < scene.membrane.material.thickness)
       throw SceneError(scene.file, "contact.thickness", "must be at least the film thickness (physics.md §2: h* >= t)");

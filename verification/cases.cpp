@@ -8,6 +8,10 @@ CaseResult capped_cylinder_case(const CaseContext&);
 CaseResult timestep_stability_case(const CaseContext&);
 CaseResult gas_blowdown_case(const CaseContext&);
 CaseResult fold_volumes_case(const CaseContext&);
+CaseResult contact_sheet_drop_case(const CaseContext&);
+CaseResult contact_momentum_case(const CaseContext&);
+CaseResult contact_no_intersection_case(const CaseContext&);
+CaseResult contact_stability_map_case(const CaseContext&);
 CaseResult fold_isometry_case(const CaseContext&);
 CaseResult fold_no_intersection_case(const CaseContext&);
 CaseResult fold_antenna_envelope_case(const CaseContext&);
@@ -28,6 +32,10 @@ const std::vector<CaseInfo>& all_cases() {
       {"fold_isometry", "fold maps isometric outside fold zones, circumference kept (Eq 34-35); torus strain reported", fold_isometry_case},
       {"fold_no_intersection", "folded meshes: 0 intersecting pairs, non-adjacent distance >= h*", fold_no_intersection_case},
       {"fold_antenna_envelope", "stowed antenna inside the paper's cylinder r = 2 m, h = 2.6 m", fold_antenna_envelope_case},
+      {"contact_sheet_drop", "sheet dropped on a fixed sheet: rests at h*, undamped energy, no intersection", contact_sheet_drop_case},
+      {"contact_momentum", "two sheets thrown at each other: linear momentum conserved to round-off", contact_momentum_case},
+      {"contact_no_intersection", "contact scenes: 0 intersecting triangle pairs in every written state", contact_no_intersection_case},
+      {"contact_stability_map", "penalty stiffness x time step: stable below 0.25 m/dt^2, boundary above", contact_stability_map_case},
       {"gas_blowdown", "choked blow-down of a rigid tank vs the closed form", gas_blowdown_case},
       {"gas_filling", "adiabatic filling of an evacuated tank: T -> k T_s", gas_filling_case},
       {"gas_conservation", "closed network conserves mass and energy (every integrator)", gas_conservation_case},
