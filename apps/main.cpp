@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 
 namespace {
@@ -29,7 +30,7 @@ void annotate_hencky(nlohmann::json& summary, const inflate_app::PreparedRun& ru
   summary["hencky_centre_deflection"] = w;
   summary["hencky_coefficient"] = exact.coefficient;
   summary["centre_deflection_relative_error"] = std::abs(got - w) / w;
-  std::cerr << "[inflate run] centre deflection " << got << " m; Hencky's exact solution " << w
+  std::cerr << std::setprecision(6) << "[inflate run] centre deflection " << got << " m; Hencky's exact solution " << w
             << " m (relative error " << std::abs(got - w) / w << ")\n";
 }
 

@@ -355,7 +355,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         std::cerr << "[inflate run] t = " << std::setprecision(4) << sim.time() << " / " << sc.time.end
                   << " s, step " << s + 1 << " / " << n_steps + 1 << " (" << std::fixed << std::setprecision(1)
                   << 100 * frac << " %), ETA " << format_seconds(el * (1 - frac) / frac) << std::defaultfloat
-                  << "\n";
+                  << std::setprecision(6) << "\n";
       }
     }
   }
