@@ -43,7 +43,7 @@ WallStress run_cylinder(const CaseContext& ctx, const inflate_app::Scene& sc, co
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) s_hoop += th[i] * S[3 * i + j] * th[j];
     const double s_axial = S[8];
-    rows.push_back({c.z(), s_hoop / hoop_exact, s_axial / axial_exact});
+    rows.push_back({c.z(), s_hoop / hoop_exact, s_axial / axial_exact, std::atan2(c.y(), c.x())});
     if (c.z() < 0.25 * L || c.z() > 0.75 * L) continue;  // away from the caps: > 4 radii
     const double eh = s_hoop / hoop_exact - 1, ea = s_axial / axial_exact - 1;
     w.worst_hoop = std::max(w.worst_hoop, std::abs(eh));
@@ -58,7 +58,7 @@ WallStress run_cylinder(const CaseContext& ctx, const inflate_app::Scene& sc, co
   w.mean_axial /= w.compared;
   w.rms_hoop = std::sqrt(w.rms_hoop / w.compared);
   w.rms_axial = std::sqrt(w.rms_axial / w.compared);
-  write_csv(ctx.out_dir + "/" + name + "_wall_stress.csv", {"z", "hoop_over_exact", "axial_over_exact"}, rows);
+  write_csv(ctx.out_dir + "/" + name + "_wall_stress.csv", {"z", "hoop_over_exact", "axial_over_exact", "theta"}, rows);
   return w;
 }
 
