@@ -23,4 +23,4 @@ target_compile_definitions(fem_reference PRIVATE ${DEAL_II_USER_DEFINITIONS}
   $<$<CONFIG:Debug>:${DEAL_II_USER_DEFINITIONS_DEBUG}>)
 # DEAL_II_TARGET = "debug;deal.ii.g;optimized;deal.ii". Without the include above these names are
 # no targets and the link line gets a bare -ldeal.ii without deal.II's dependencies.
-target_link_libraries(fem_reference PUBLIC geometry PRIVATE ${DEAL_II_TARGET} gmsh_api)
+target_link_libraries(fem_reference PUBLIC geometry springmass PRIVATE ${DEAL_II_TARGET} gmsh_api)
