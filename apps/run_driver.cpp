@@ -247,6 +247,10 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   double max_penetration = 0;
   const auto wall0 = clock::now();
   auto last_progress = wall0;
+  if (!options.quiet)
+    std::cerr << "[inflate run] " << sc.name << ": " << run.mesh.num_nodes() << " nodes, " << run.mesh.num_triangles()
+              << " triangles, dt = " << run.dt << " s (stable bound " << run.dt_bound << " s), up to " << n_steps + 1
+              << " steps to t = " << sc.time.end << " s\n";
 
   std::function<void(const springmass::StepView&)> observer = [&](const springmass::StepView& v) {
     const bool final_step = v.step == n_steps;
@@ -348,7 +352,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     if (status != "finished") break;
     if (!options.quiet) {
       const auto now = clock::now();
-      if (std::chrono::duration<double>(now - last_progress).count() > 1.0) {
+      if (std::chrono::duration<double>(now - last_progress).count() > 0.5) {
         last_progress = now;
         const double el = std::chrono::duration<double>(now - wall0).count();
         const double frac = double(s + 1) / double(n_steps + 1);
