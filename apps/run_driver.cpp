@@ -69,7 +69,8 @@ PreparedRun prepare_run(const Scene& scene) {
     }
     validate_gas(run.scene.gas, scene.file);
   }
-  run.dt_bound = springmass::stable_time_step(run.mesh, scene.membrane.material);
+  // The bound at the start state: a folded start has strained fold zones (stiffer than at rest).
+  run.dt_bound = springmass::stable_time_step(run.mesh, scene.membrane.material, run.initial_positions);
   run.dt = scene.time.dt > 0 ? scene.time.dt : scene.time.dt_safety * run.dt_bound;
   if (scene.has_contact) {
     // Penalty stiffness: the scene's, or physics.md's E t A / l^2 capped by the stability bound
@@ -294,6 +295,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         pvd.add(v.time, name);
         pvd.write();
       }
+      if (options.on_state) options.on_state(v.time, v.x);
       if (sc.output.dxf) {
         std::vector<geometry::Vec3> p(run.mesh.num_nodes());
         for (int i = 0; i < run.mesh.num_nodes(); ++i) p[i] = {v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]};

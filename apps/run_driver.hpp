@@ -32,6 +32,9 @@ struct RunOptions {
   bool quiet = false;
   // Adds keys to summary.json at the end of the run (e.g. an exact solution to compare with).
   std::function<void(nlohmann::json& summary, const PreparedRun&, const springmass::Simulation&)> annotate;
+  // Called with each written state (time [s], #nodes*3 positions [m]), e.g. to check invariants
+  // on every state a user will see.
+  std::function<void(double time, const double* x)> on_state;
 };
 
 struct RunResult {

@@ -270,7 +270,21 @@ double characteristic_time_step(const geometry::Mesh& mesh, const Material& mate
 // stable for the linearised unstressed membrane. The non-zero eigenvalues of M_e^{-1} J^T K J
 // (J: nodal displacements -> edge elongations) are those of the 3x3 product K (J M_e^{-1} J^T).
 double stable_time_step(const geometry::Mesh& mesh, const Material& material) {
+  return stable_time_step(mesh, material, mesh.positions);
+}
+
+// At a strained state the tangent stiffness of an element is larger than at rest. For a bar of
+// St. Venant-Kirchhoff material stretched to lambda, d(first Piola stress)/d(lambda) =
+// E (3 lambda^2 - 1)/2 = E (1 + 3 E_G) with E_G = (lambda^2 - 1)/2 the Green strain (material and
+// geometric stiffness together); the element's omega_e is scaled by sqrt(1 + 3 max(E_1, 0)), E_1
+// its largest principal Green strain (papers/derivations.md §3c). A folded membrane starts with
+// fold zones strained by ~10-20 %: without this factor dt = 0.9 x the rest-state bound lets the
+// energy of those elements grow (the one-fold tube: balance error 4e-3 J vs 4e-5 J at half the step).
+double stable_time_step(const geometry::Mesh& mesh, const Material& material,
+                        const std::vector<geometry::Vec3>& current) {
   validate(material);
+  if (current.size() != mesh.positions.size())
+    throw std::invalid_argument("stable_time_step: current state has a different node count than the mesh");
   const Mat3 D = plane_stress_matrix(plane_stress(material));
   const double rho_t = material.density * material.thickness;
   double omega_max = 0;
@@ -292,7 +306,14 @@ double stable_time_step(const geometry::Mesh& mesh, const Material& material) {
         }
         G(k, l) = v * g.edge_dir[k].dot(g.edge_dir[l]);
       }
-    const double lambda = (K * G).eigenvalues().real().maxCoeff();
+    geometry::Vec3 edge_strain;  // e_k = (l_k^2 - L_k^2) / (2 L_k^2)
+    for (int k = 0; k < 3; ++k) {
+      const double l = (current[tri[(k + 1) % 3]] - current[tri[k]]).norm();
+      edge_strain[k] = (l * l - g.L[k] * g.L[k]) / (2 * g.L[k] * g.L[k]);
+    }
+    const geometry::Vec3 E = g.a_inv * edge_strain;  // (E_x, E_y, gamma_xy)
+    const double e1 = 0.5 * (E[0] + E[1]) + std::hypot(0.5 * (E[0] - E[1]), 0.5 * E[2]);
+    const double lambda = (K * G).eigenvalues().real().maxCoeff() * (1 + 3 * std::max(e1, 0.0));
     omega_max = std::max(omega_max, std::sqrt(lambda));
   }
   return 2.0 / omega_max;

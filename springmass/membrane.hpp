@@ -87,6 +87,11 @@ std::vector<double> lumped_masses(const geometry::Mesh& mesh, double mass_per_ar
 // physics.md states l_min / c_L; on meshes with right-angled or obtuse triangles that estimate is
 // not safe (the unit tests show a structured right-triangle grid blowing up at 0.9 l_min/c_L).
 double stable_time_step(const geometry::Mesh& mesh, const Material& material);
+// The same bound at a strained state `current` (#nodes positions [m]; e.g. the folded start): each
+// element's frequency is scaled by sqrt(1 + 3 max(E_1, 0)), E_1 its largest principal Green strain
+// (the tangent of a stretched St. Venant-Kirchhoff bar, papers/derivations.md §3c).
+double stable_time_step(const geometry::Mesh& mesh, const Material& material,
+                        const std::vector<geometry::Vec3>& current);
 // l_min / c_L [s] (physics.md §1 "Stability"), reported beside the bound.
 double characteristic_time_step(const geometry::Mesh& mesh, const Material& material);
 

@@ -77,7 +77,7 @@ void Simulation::step(const std::function<void(const StepView&)>* observer) {
   }
   const double beta = 0.5 * alpha_ * dt_;
   const double keep = (1 - beta) / (1 + beta), gain = dt_ / (1 + beta);
-  double kinetic2 = 0, power_ext = 0, power_extra = 0;  // 2 KE_n, F_ext . v_n, F_extra . v_n
+  double kinetic2 = 0, kinetic2_balance = 0, power_ext = 0, power_extra = 0;  // 2 KE_n, F_ext . v_n, F_extra . v_n
   const bool extra = static_cast<bool>(extra_);
   for (std::size_t i = 0; i < ndof; ++i) {
     const double im = inv_mass_[i];
@@ -86,10 +86,12 @@ void Simulation::step(const std::function<void(const StepView&)>* observer) {
     v_new_[i] = im == 0 ? 0.0 : vn;
     const double vmid = 0.5 * (v_old_[i] + v_new_[i]);
     kinetic2 += mass_[i / 3] * vmid * vmid;
+    kinetic2_balance += mass_[i / 3] * v_old_[i] * v_new_[i];
     power_ext += f_ext_[i] * vmid;
     power_extra += fe * vmid;
   }
   energy_.kinetic = 0.5 * kinetic2;
+  energy_.kinetic_balance = 0.5 * kinetic2_balance;
   energy_.damping_dissipation += alpha_ * kinetic2 * dt_;  // c v_n . v_n dt with c = alpha m
   energy_.external_work += power_ext * dt_;
   energy_.contact_work += power_extra * dt_;

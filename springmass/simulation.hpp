@@ -18,10 +18,16 @@
 
 namespace springmass {
 
-// Energies [J] at time t_n. The balance kinetic + strain + dissipated - external_work - initial
-// strain energy is zero up to the O(dt^2) error of the scheme.
+// Energies [J] at time t_n. The balance kinetic_balance + strain + dissipated - external_work -
+// initial strain energy is zero up to the O(dt^2) error of the scheme.
 struct EnergyBook {
-  double kinetic = 0;
+  double kinetic = 0;              // 1/2 m v_n.v_n, v_n = (v_{n-1/2} + v_{n+1/2})/2: the kinetic energy
+  // 1/2 m v_{n-1/2}.v_{n+1/2}: the kinetic part of the energy that central differences conserve
+  // exactly for linear forces (papers/derivations.md §3b). It differs from `kinetic` by
+  // m (dt a)^2/8, which for modes near the stability limit (omega dt -> 2) is of the order of
+  // their whole energy: a folded membrane that snaps open excites them, and a balance written with
+  // `kinetic` then drifts by ~10 % although the motion is right.
+  double kinetic_balance = 0;
   double strain = 0;
   double external_work = 0;        // work of pressure (and other external) forces since t_0
   double damping_dissipation = 0;  // energy removed by c = alpha m since t_0
@@ -29,7 +35,7 @@ struct EnergyBook {
   double contact_work = 0;         // work of the extra (contact) forces since t_0: minus the
                                    // penalty energy stored and the contact damping dissipated
   double balance_error() const {
-    return kinetic + strain + damping_dissipation - external_work - contact_work - initial_strain;
+    return kinetic_balance + strain + damping_dissipation - external_work - contact_work - initial_strain;
   }
   // |balance error| relative to the largest energy that has entered the system.
   double relative_balance_error() const;

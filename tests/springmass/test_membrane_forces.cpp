@@ -244,6 +244,43 @@ BOOST_AUTO_TEST_SUITE_END()
 
 #include "geometry/shapes.hpp"
 
+namespace {
+// The true critical step 2/sqrt(lambda_max(M^{-1} K(x))) of the assembled membrane linearised at
+// x (#nodes*3 [m]): power iteration on central differences of the internal forces.
+double critical_step(const geometry::Mesh& mesh, const Membrane& mb, const Material& m, const std::vector<double>& x) {
+  const auto mass = lumped_masses(mesh, m.density * m.thickness);
+  std::vector<double> v(x.size());
+  std::mt19937 gen(2);
+  std::uniform_real_distribution<double> ud(-1, 1);
+  for (double& q : v) q = ud(gen);
+  double lambda = 0;
+  for (int it = 0; it < 3000; ++it) {
+    double nv = 0;
+    for (double q : v) nv = std::max(nv, std::abs(q));
+    for (double& q : v) q /= nv;
+    const double eps = 1e-6;
+    std::vector<double> xp = x, xm = x, fp(x.size(), 0.0), fm(x.size(), 0.0);
+    for (std::size_t d = 0; d < x.size(); ++d) {
+      xp[d] += eps * v[d];
+      xm[d] -= eps * v[d];
+    }
+    mb.add_internal_forces(xp.data(), fp.data());
+    mb.add_internal_forces(xm.data(), fm.data());
+    double num = 0, den = 0;
+    std::vector<double> w(x.size());
+    for (std::size_t d = 0; d < x.size(); ++d) {
+      const double Kv = -(fp[d] - fm[d]) / (2 * eps);
+      w[d] = Kv / mass[d / 3];
+      num += v[d] * Kv;
+      den += v[d] * v[d] * mass[d / 3];
+    }
+    lambda = num / den;  // Rayleigh quotient, a lower bound converging to lambda_max
+    v = w;
+  }
+  return 2 / std::sqrt(lambda);
+}
+}  // namespace
+
 // The stable step bound is safe and not wasteful: compared with 2/sqrt(lambda_max(M^{-1} K)) of
 // the assembled linearised membrane (power iteration on the spring forces themselves).
 BOOST_AUTO_TEST_CASE(stable_step_bound_is_safe_and_tight) {
@@ -252,41 +289,34 @@ BOOST_AUTO_TEST_CASE(stable_step_bound_is_safe_and_tight) {
                                              : geometry::make_disc(1.0, 0.15);
     const Material m = film();
     const Membrane mb(mesh, model(StrainMeasure::linear));
-    const auto mass = lumped_masses(mesh, m.density * m.thickness);
-    const std::vector<double> X = flat(mesh.positions);
-    std::vector<double> v(X.size());
-    std::mt19937 gen(2);
-    std::uniform_real_distribution<double> ud(-1, 1);
-    for (double& q : v) q = ud(gen);
-    double lambda = 0;
-    for (int it = 0; it < 3000; ++it) {
-      double nv = 0;
-      for (double q : v) nv = std::max(nv, std::abs(q));
-      for (double& q : v) q /= nv;
-      const double eps = 1e-6;
-      std::vector<double> xp = X, xm = X, fp(X.size(), 0.0), fm(X.size(), 0.0);
-      for (std::size_t d = 0; d < X.size(); ++d) {
-        xp[d] += eps * v[d];
-        xm[d] -= eps * v[d];
-      }
-      mb.add_internal_forces(xp.data(), fp.data());
-      mb.add_internal_forces(xm.data(), fm.data());
-      double num = 0, den = 0;
-      std::vector<double> w(X.size());
-      for (std::size_t d = 0; d < X.size(); ++d) {
-        const double Kv = -(fp[d] - fm[d]) / (2 * eps);
-        w[d] = Kv / mass[d / 3];
-        num += v[d] * Kv;
-        den += v[d] * v[d] * mass[d / 3];
-      }
-      lambda = num / den;  // Rayleigh quotient, a lower bound converging to lambda_max
-      v = w;
-    }
-    const double dt_true = 2 / std::sqrt(lambda);
+    const double dt_true = critical_step(mesh, mb, m, flat(mesh.positions));
     const double bound = stable_time_step(mesh, m);
     BOOST_TEST_MESSAGE("mesh " << variant << ": bound / critical = " << bound / dt_true
                                << ", l_min/c_L / critical = " << characteristic_time_step(mesh, m) / dt_true);
     BOOST_TEST(bound <= dt_true * 1.001);
     BOOST_TEST(bound >= dt_true / 3);
+  }
+}
+
+// A stretched Green membrane is stiffer than at rest: the rest-state bound is then unsafe, the
+// bound evaluated at the stretched state (factor sqrt(1 + 3 E_1) on each element's frequency) is
+// safe again. Uniform biaxial stretch lambda = 1.15 (Green strain 0.16) and a uniaxial one.
+BOOST_AUTO_TEST_CASE(stable_step_bound_at_a_stretched_state) {
+  const geometry::Mesh mesh = geometry::make_structured_rectangle(1.0, 0.5, 8, 4);
+  const Material m = film();
+  const Membrane mb(mesh, model(StrainMeasure::green));
+  for (int variant = 0; variant < 2; ++variant) {
+    std::vector<geometry::Vec3> x = mesh.positions;
+    for (auto& p : x) {
+      p[0] *= 1.15;
+      if (variant == 0) p[1] *= 1.15;
+    }
+    const double dt_true = critical_step(mesh, mb, m, flat(x));
+    const double at_rest = stable_time_step(mesh, m), stretched = stable_time_step(mesh, m, x);
+    BOOST_TEST_MESSAGE((variant == 0 ? "biaxial" : "uniaxial") << " stretch 1.15: rest bound / critical = "
+                       << at_rest / dt_true << ", stretched bound / critical = " << stretched / dt_true);
+    BOOST_TEST(stretched <= dt_true * 1.001);
+    BOOST_TEST(stretched >= dt_true / 3);
+    BOOST_TEST(stretched / at_rest == 1 / std::sqrt(1 + 3 * 0.5 * (1.15 * 1.15 - 1)), boost::test_tools::tolerance(1e-9));
   }
 }
