@@ -29,7 +29,8 @@ geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file) {
     if (s.shape == "sphere") return geometry::make_sphere(s.radius, s.edge_length);
     if (s.shape == "tube")
       return paper ? geometry::make_open_tube_structured(s.radius, s.length, 5, 6)
-                   : geometry::make_tube(s.radius, s.length, s.edge_length, s.compartments, s.structured);
+                   : s.lids ? geometry::make_lidded_tube(s.radius, s.length, s.edge_length, s.compartments)
+                            : geometry::make_tube(s.radius, s.length, s.edge_length, s.compartments, s.structured);
     if (s.shape == "torus")
       return paper ? geometry::make_torus_structured(s.major_radius, s.minor_radius, geometry::paper_torus_n_major,
                                                      geometry::paper_torus_n_minor)

@@ -40,6 +40,21 @@ PreparedRun prepare_run(const Scene& scene) {
   } else {
     for (const std::string& g : scene.pressure.groups) {
       auto it = run.mesh.element_groups.find(g);
+      const auto lid = std::find_if(run.mesh.lids.begin(), run.mesh.lids.end(),
+                                    [&](const geometry::Lid& l) { return l.name == g; });
+      if (it == run.mesh.element_groups.end() && lid != run.mesh.lids.end()) {
+        // oriented as the (first) compartment it closes sees it: outward for an end cap
+        const int index = static_cast<int>(lid - run.mesh.lids.begin());
+        std::vector<int> ring = lid->ring;
+        for (const auto& [name, c] : run.mesh.compartments) {
+          const auto k = std::find(c.lids.begin(), c.lids.end(), index);
+          if (k == c.lids.end()) continue;
+          if (c.lid_sign[k - c.lids.begin()] < 0) std::reverse(ring.begin(), ring.end());
+          break;
+        }
+        run.pressure_lids.push_back(std::move(ring));
+        continue;
+      }
       if (it == run.mesh.element_groups.end()) {
         std::string names;
         for (const auto& [n, e] : run.mesh.element_groups) names += (names.empty() ? "" : ", ") + n;
@@ -66,6 +81,7 @@ PreparedRun prepare_run(const Scene& scene) {
       c.volume = geometry::compartment_volume(run.mesh, it->second, run.initial_positions);
       if (c.deployed_volume <= 0) c.deployed_volume = geometry::compartment_volume(run.mesh, it->second, run.mesh.positions);
       run.compartment_triangles.push_back(geometry::oriented_triangles(run.mesh, it->second));
+      run.compartment_lids.push_back(geometry::oriented_lids(run.mesh, it->second));
     }
     validate_gas(run.scene.gas, scene.file);
   }
@@ -185,13 +201,15 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
       springmass::PressureRegion r;
       r.name = sc.gas.compartments[j].name;
       r.triangles = run.compartment_triangles[j];
+      r.lids = run.compartment_lids[j];
       sim.add_pressure_region(r);
-      volume_prev.push_back(springmass::enclosed_volume(r.triangles, sim.positions().data()));
+      volume_prev.push_back(springmass::region_volume(r, sim.positions().data()));
     }
   } else {
     springmass::PressureRegion region;
     region.name = "pressure";
     region.triangles = run.pressure_triangles;
+    region.lids = run.pressure_lids;
     reg = sim.add_pressure_region(region);
   }
 
@@ -266,13 +284,13 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     if (v.step % history_every == 0 || final_step) {
       const double p_main = reg >= 0 ? sim.pressure_region(reg).gauge_pressure : sim.pressure_region(0).gauge_pressure;
       double v_total = 0;
-      for (int r = 0; r < sim.num_pressure_regions(); ++r) v_total += springmass::enclosed_volume(sim.pressure_region(r).triangles, v.x);
+      for (int r = 0; r < sim.num_pressure_regions(); ++r) v_total += springmass::region_volume(sim.pressure_region(r), v.x);
       hist << v.time << "," << v.step << "," << eb.kinetic << "," << eb.strain << "," << eb.external_work << ","
            << eb.damping_dissipation << "," << eb.balance_error() << "," << p_main << "," << v_total << "," << residual
            << "," << umax;
       for (int j = 0; j < n_comp; ++j)
         hist << "," << sim.pressure_region(j).gauge_pressure << ","
-             << springmass::enclosed_volume(sim.pressure_region(j).triangles, v.x);
+             << springmass::region_volume(sim.pressure_region(j), v.x);
       if (contact_model) {
         const auto& cs = contact_model->stats();
         hist << "," << cs.active_pairs() << "," << cs.penalty_energy << "," << cs.max_penetration;
@@ -326,7 +344,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
       // Gas coupling: V_j and dV_j/dt from the mesh at x_n, the gas advanced to t_n (it sub-steps
       // as its integrator needs), the gauge pressures loaded on the compartments' surfaces.
       for (int j = 0; j < n_comp; ++j) {
-        const double vol = springmass::enclosed_volume(sim.pressure_region(j).triangles, sim.positions().data());
+        const double vol = springmass::region_volume(sim.pressure_region(j), sim.positions().data());
         gas_model->set_structure_volume(j, vol, s == 0 ? 0.0 : (vol - volume_prev[j]) / run.dt);
         volume_prev[j] = vol;
       }
@@ -385,10 +403,10 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   summary["residual_rel"] = residual;
   if (result.final_positions.empty()) result.final_positions = sim.positions();
   const std::vector<double>& xf = result.final_positions;
-  if (reg >= 0) summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, xf.data());
+  if (reg >= 0) summary["volume"] = springmass::enclosed_volume(run.pressure_triangles, run.pressure_lids, xf.data());
   for (int j = 0; j < n_comp; ++j) {
     const std::string& name = sc.gas.compartments[j].name;
-    summary["volume_" + name] = springmass::enclosed_volume(sim.pressure_region(j).triangles, xf.data());
+    summary["volume_" + name] = springmass::region_volume(sim.pressure_region(j), xf.data());
     summary["deployed_volume_" + name] = sc.gas.compartments[j].deployed_volume;
     summary["gauge_pressure_" + name] = sim.pressure_region(j).gauge_pressure;
   }

@@ -23,7 +23,9 @@ struct PreparedRun {
   double dt = 0;            // step used [s]
   double dt_bound = 0;      // stable bound l_min / c_L [s]
   std::vector<std::array<int, 3>> pressure_triangles;              // prescribed pressure
+  std::vector<std::vector<int>> pressure_lids;                     // lids loaded by it (oriented rings)
   std::vector<std::vector<std::array<int, 3>>> compartment_triangles;  // gas: per compartment, outward
+  std::vector<std::vector<std::vector<int>>> compartment_lids;         // gas: per compartment, outward
 };
 
 PreparedRun prepare_run(const Scene& scene);     // throws SceneError

@@ -51,6 +51,11 @@ MeshSpec parse_mesh_section(Section& m) {
     if (!(c >= 1 && c == std::floor(c))) m.fail("compartments", "must be a whole number >= 1");
     spec.compartments = static_cast<int>(c);
   }
+  if (spec.shape == "tube" && !paper) {
+    const std::string closures = m.text("closures", "membrane");
+    if (closures != "membrane" && closures != "lids") m.fail("closures", "must be \"membrane\" or \"lids\"");
+    spec.lids = closures == "lids";
+  }
   if (!paper) {
     spec.edge_length = m.required_number("edge_length");
     require_positive(m, "edge_length", spec.edge_length);

@@ -31,6 +31,7 @@ struct MeshSpec {
   double edge_length = 0;  // target edge length [m] (not with the paper preset)
   bool structured = false; // capped_cylinder, tube: transfinite (regular) wall mesh
   int compartments = 1;    // tube, torus
+  bool lids = false;       // tube: caps and bulkheads as lids (geometry::Lid), not membrane discs
   double major_radius = 0, minor_radius = 0;                              // torus [m]
   double aperture_diameter = 0, focal_length = 0, canopy_focal_length = 0;  // reflector [m]
 };

@@ -74,6 +74,29 @@ int cells_for(double length, double h, int minimum) {
   return std::max(minimum, static_cast<int>(std::ceil(length / h - 1e-9)));
 }
 
+// Rings j = 0..rings-1 of `sectors` nodes at z_j = L j / (rings - 1), node j*sectors + i at angle
+// 2 pi i / sectors (structured tube walls).
+void add_tube_rings(Mesh& mesh, double radius, double length, int rings, int sectors) {
+  for (int j = 0; j < rings; ++j) {
+    const double z = (j == rings - 1) ? length : length * (static_cast<double>(j) / (rings - 1));
+    for (int i = 0; i < sectors; ++i) {
+      const double a = 2.0 * M_PI * i / sectors;
+      mesh.positions.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
+    }
+  }
+}
+
+// Boundary curves and node groups "start_rim" (z < L/2) and "end_rim" of an open tube wall.
+void set_tube_rims(Mesh& mesh, double length) {
+  auto& start = mesh.boundary_curves["start_rim"];
+  auto& end = mesh.boundary_curves["end_rim"];
+  for (const auto& e : boundary_edges(mesh)) (mesh.positions[e[0]].z() < 0.5 * length ? start : end).push_back(e);
+  start = chain_edges(start);
+  end = chain_edges(end);
+  mesh.node_groups["start_rim"] = edge_nodes(start);
+  mesh.node_groups["end_rim"] = edge_nodes(end);
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------------------------ tubes
@@ -203,13 +226,7 @@ Mesh make_open_tube_structured(double radius, double length, int rings, int sect
   require_count(sectors, 3, "sectors", fn);
   Mesh mesh;
   auto node = [sectors](int i, int j) { return j * sectors + (i % sectors); };
-  for (int j = 0; j < rings; ++j) {
-    const double z = (j == rings - 1) ? length : length * (static_cast<double>(j) / (rings - 1));
-    for (int i = 0; i < sectors; ++i) {
-      const double a = 2.0 * M_PI * i / sectors;
-      mesh.positions.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
-    }
-  }
+  add_tube_rings(mesh, radius, length, rings, sectors);
   const bool alternate = sectors % 2 == 0;
   for (int j = 0; j + 1 < rings; ++j)
     for (int i = 0; i < sectors; ++i) {
@@ -223,15 +240,51 @@ Mesh make_open_tube_structured(double radius, double length, int rings, int sect
         mesh.triangles.push_back({b, c, d});
       }
     }
-  auto& start = mesh.boundary_curves["start_rim"];
-  auto& end = mesh.boundary_curves["end_rim"];
-  for (const auto& e : boundary_edges(mesh))
-    (mesh.positions[e[0]].z() < 0.5 * length ? start : end).push_back(e);
-  start = chain_edges(start);
-  end = chain_edges(end);
-  mesh.node_groups["start_rim"] = edge_nodes(start);
-  mesh.node_groups["end_rim"] = edge_nodes(end);
+  set_tube_rims(mesh, length);
   mesh.element_groups["wall"] = all_indices(mesh.num_triangles());
+  return mesh;
+}
+
+Mesh make_lidded_tube(double radius, double length, double edge_length, int compartments) {
+  const char* fn = "make_lidded_tube";
+  require_positive(radius, "radius", fn);
+  require_positive(length, "length", fn);
+  require_positive(edge_length, "edge_length", fn);
+  require_count(compartments, 1, "compartments", fn);
+  if (edge_length > radius) throw std::invalid_argument(std::string(fn) + ": edge_length > radius");
+  const int sectors = std::max(8, 4 * cells_for(2 * M_PI * radius / 4, edge_length, 2));
+  const int per = cells_for(length / compartments, edge_length, 1), rings = compartments * per + 1;
+  Mesh mesh;
+  auto node = [sectors](int i, int j) { return j * sectors + (i % sectors); };
+  add_tube_rings(mesh, radius, length, rings, sectors);
+  mesh.element_groups["wall"];
+  for (int j = 0; j + 1 < rings; ++j)
+    for (int i = 0; i < sectors; ++i) {
+      // counter-clockwise seen from outside: (i,j) -> (i+1,j) -> (i+1,j+1) -> (i,j+1)
+      const int a = node(i, j), b = node(i + 1, j), c = node(i + 1, j + 1), d = node(i, j + 1);
+      for (const std::array<int, 3>& t : {std::array<int, 3>{a, b, c}, std::array<int, 3>{a, c, d}}) {
+        mesh.element_groups["wall_" + std::to_string(j / per)].push_back(mesh.num_triangles());
+        mesh.element_groups["wall"].push_back(mesh.num_triangles());
+        mesh.triangles.push_back(t);
+      }
+    }
+  set_tube_rims(mesh, length);
+  auto ring = [&](int j) {
+    std::vector<int> r(sectors);
+    for (int i = 0; i < sectors; ++i) r[i] = node(i, j);
+    return r;
+  };
+  mesh.lids.push_back({"cap_start", ring(0)});
+  for (int k = 1; k < compartments; ++k) mesh.lids.push_back({"bulkhead_" + std::to_string(k - 1), ring(k * per)});
+  mesh.lids.push_back({"cap_end", ring(rings - 1)});
+  for (int k = 0; k < compartments; ++k) {
+    Compartment c;
+    c.triangles = mesh.element_groups.at("wall_" + std::to_string(k));
+    c.sign.assign(c.triangles.size(), 1);
+    c.lids = {k, k + 1};  // lid k lies below compartment k (its +z fan points inward), lid k+1 above
+    c.lid_sign = {-1, +1};
+    mesh.compartments["c" + std::to_string(k)] = std::move(c);
+  }
   return mesh;
 }
 

@@ -53,6 +53,19 @@ Mesh make_tube(double radius, double length, double edge_length, int compartment
 // triangles). No gmsh. Throws std::invalid_argument if rings < 2 or sectors < 3.
 Mesh make_open_tube_structured(double radius, double length, int rings, int sectors);
 
+// Tube of radius r [m] along +z from z = 0 to z = L [m] whose end caps and bulkheads are lids
+// (Mesh::lids: no membrane, the pressure on them carried by their rims), as a structured wall:
+// sectors = the multiple of 4 (>= 8) nearest above 2 pi r / h (a node at azimuth 0, the fold
+// hinge), ceil(L / (n h)) cells per compartment along z, node j*sectors + i at angle
+// 2 pi i / sectors, every cell split along (i,j)-(i+1,j+1) (uniform diagonals: alternating ones
+// give a hoop-stress checkerboard). Element groups "wall", "wall_<k>"; node groups and boundary
+// curves "start_rim", "end_rim"; lids "cap_start", "bulkhead_<k>" (k = 0..n-2, at z_{k+1}),
+// "cap_end", each ring counter-clockwise about +z; compartments "c<k>" = wall_k + the lid below
+// (sign -1) + the lid above (sign +1). For folds that flatten the whole section (curve fold) a
+// membrane disc would be stretched ~75 %. No gmsh. Throws std::invalid_argument for a
+// non-positive size, compartments < 1 or edge_length > radius.
+Mesh make_lidded_tube(double radius, double length, double edge_length, int compartments = 1);
+
 // ------------------------------------------------------------------------------------ torus
 
 // Paper's torus mesh (144 nodes / 288 triangles): 24 x 6 (24 matches the 24 cables to the

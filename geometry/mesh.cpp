@@ -230,6 +230,20 @@ void orient_outward(Mesh& mesh) {
 namespace {
 
 void check_compartment(const Mesh& mesh, const Compartment& c, const char* function) {
+  if (c.lids.size() != c.lid_sign.size())
+    throw std::invalid_argument(std::string(function) + ": compartment has " + std::to_string(c.lids.size()) +
+                                " lids but " + std::to_string(c.lid_sign.size()) + " lid signs");
+  for (std::size_t k = 0; k < c.lids.size(); ++k) {
+    if (c.lids[k] < 0 || c.lids[k] >= static_cast<int>(mesh.lids.size()))
+      throw std::invalid_argument(std::string(function) + ": lid index " + std::to_string(c.lids[k]) + " out of range");
+    if (c.lid_sign[k] != 1 && c.lid_sign[k] != -1)
+      throw std::invalid_argument(std::string(function) + ": lid sign " + std::to_string(c.lid_sign[k]) +
+                                  " is not +1 or -1");
+    for (int n : mesh.lids[c.lids[k]].ring)
+      if (n < 0 || n >= mesh.num_nodes())
+        throw std::invalid_argument(std::string(function) + ": lid " + mesh.lids[c.lids[k]].name + " has node " +
+                                    std::to_string(n) + " out of range");
+  }
   if (c.triangles.size() != c.sign.size())
     throw std::invalid_argument(std::string(function) + ": compartment has " +
                                 std::to_string(c.triangles.size()) + " triangles but " +
@@ -257,7 +271,42 @@ double compartment_volume(const Mesh& mesh, const Compartment& compartment, cons
     const Eigen::Map<const Vec3> x2(x + 3 * static_cast<std::size_t>(tri[2]));
     v += compartment.sign[k] * x0.dot(x1.cross(x2));
   }
+  v /= 6.0;
+  for (std::size_t k = 0; k < compartment.lids.size(); ++k)
+    v += compartment.lid_sign[k] * lid_volume(mesh.lids[compartment.lids[k]].ring, x);
+  return v;
+}
+
+double lid_volume(const std::vector<int>& ring, const double* x) {
+  const std::size_t n = ring.size();
+  if (n < 3) return 0.0;
+  Vec3 c(0, 0, 0);
+  for (int i : ring) c += Eigen::Map<const Vec3>(x + 3 * static_cast<std::size_t>(i));
+  c /= static_cast<double>(n);
+  double v = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Map<const Vec3> a(x + 3 * static_cast<std::size_t>(ring[k]));
+    const Eigen::Map<const Vec3> b(x + 3 * static_cast<std::size_t>(ring[(k + 1) % n]));
+    v += c.dot(a.cross(b));
+  }
   return v / 6.0;
+}
+
+std::vector<std::vector<int>> oriented_lids(const Mesh& mesh, const Compartment& compartment) {
+  check_compartment(mesh, compartment, "oriented_lids");
+  std::vector<std::vector<int>> out;
+  for (std::size_t k = 0; k < compartment.lids.size(); ++k) {
+    std::vector<int> ring = mesh.lids[compartment.lids[k]].ring;
+    if (compartment.lid_sign[k] < 0) std::reverse(ring.begin(), ring.end());
+    out.push_back(std::move(ring));
+  }
+  return out;
+}
+
+int lid_index(const Mesh& mesh, const std::string& name) {
+  for (std::size_t k = 0; k < mesh.lids.size(); ++k)
+    if (mesh.lids[k].name == name) return static_cast<int>(k);
+  throw std::invalid_argument("the mesh has no lid \"" + name + "\"");
 }
 
 double compartment_volume(const Mesh& mesh, const Compartment& compartment,

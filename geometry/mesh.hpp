@@ -17,9 +17,24 @@ using Vec3 = Eigen::Vector3d;
 // (+1 or -1) such that the triangles with their node order reversed where sign = -1 form a closed
 // surface with outward normals. Compartment volume = (1/6) sum_t sign_t x0.(x1 x x2). A bulkhead
 // triangle belongs to the two compartments it separates, with opposite signs.
+// A compartment may also be closed by lids (Mesh::lids) with a sign each.
 struct Compartment {
   std::vector<int> triangles;  // triangle indices into Mesh::triangles (sorted, unique)
   std::vector<int> sign;       // same size as triangles; +1 or -1
+  std::vector<int> lids;       // indices into Mesh::lids
+  std::vector<int> lid_sign;   // same size as lids; +1: the lid's fan as ordered is outward
+};
+
+// A lid closes a compartment without being membrane: a closed loop of nodes whose surface is the
+// fan of triangles (c, ring[k], ring[k+1]) over the ring's centroid c = mean of its nodes. It has
+// no mass and no stiffness; its pressure load p A_f n_f / 3 per fan vertex is carried by the ring
+// (c's share split equally among the ring nodes), which is exactly p dV/dx of the closed volume.
+// Lids stand for end caps and bulkheads where a membrane disc would be badly strained by a fold
+// (flattening a disc into a lens stretches it ~75 %), or for the paper's chambers separated by a
+// fold alone (papers/derivations.md §6b).
+struct Lid {
+  std::string name;       // e.g. "cap_start", "bulkhead_0", "cap_end"
+  std::vector<int> ring;  // closed loop of node indices (ring.back() joins ring.front())
 };
 
 struct Mesh {
@@ -35,6 +50,8 @@ struct Mesh {
   std::map<std::string, std::vector<std::array<int, 2>>> boundary_curves;
   // Named gas compartments ("c0", "c1", ...) of closed (possibly multi-chamber) bodies.
   std::map<std::string, Compartment> compartments;
+  // Lids of the compartments (see Lid); empty for bodies closed by membrane only.
+  std::vector<Lid> lids;
 
   int num_nodes() const { return static_cast<int>(positions.size()); }
   int num_triangles() const { return static_cast<int>(triangles.size()); }
@@ -78,6 +95,14 @@ double compartment_volume(const Mesh& mesh, const Compartment& compartment,
                           const std::vector<Vec3>& positions);
 // Same with x = #nodes*3 coordinates [m] (node i at x[3i], x[3i+1], x[3i+2]).
 double compartment_volume(const Mesh& mesh, const Compartment& compartment, const double* x);
+// The compartment's lid rings with the signs applied (ring reversed where lid_sign = -1): their
+// fans are outward.
+std::vector<std::vector<int>> oriented_lids(const Mesh& mesh, const Compartment& compartment);
+// Volume term (1/6) sum_k c.(x_k x x_{k+1}) of a lid ring's fan [m^3], c the ring's centroid;
+// x: #nodes*3 [m].
+double lid_volume(const std::vector<int>& ring, const double* x);
+// Lid index by name; throws std::invalid_argument naming it if absent.
+int lid_index(const Mesh& mesh, const std::string& name);
 // The compartment's triangles with the signs applied (node order reversed where sign = -1), in
 // the order of compartment.triangles: a closed surface with outward normals.
 std::vector<std::array<int, 3>> oriented_triangles(const Mesh& mesh, const Compartment& compartment);

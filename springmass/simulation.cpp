@@ -48,6 +48,10 @@ double Simulation::relative_residual() const {
   return e2 > 0 ? std::sqrt(r2 / e2) : std::sqrt(r2);
 }
 
+double region_volume(const PressureRegion& region, const double* x) {
+  return enclosed_volume(region.triangles, region.lids, x);
+}
+
 void Simulation::fix_dof(int node, int component) { inv_mass_.at(3 * node + component) = 0.0; }
 
 int Simulation::add_pressure_region(PressureRegion region) {
@@ -60,7 +64,10 @@ void Simulation::compute_forces() {
   std::fill(f_ext_.begin(), f_ext_.end(), 0.0);
   membrane_.add_internal_forces(x_.data(), f_int_.data());
   for (const PressureRegion& r : regions_)
-    if (r.gauge_pressure != 0) add_pressure_forces(r.triangles, r.gauge_pressure, x_.data(), f_ext_.data());
+    if (r.gauge_pressure != 0) {
+      add_pressure_forces(r.triangles, r.gauge_pressure, x_.data(), f_ext_.data());
+      add_lid_pressure_forces(r.lids, r.gauge_pressure, x_.data(), f_ext_.data());
+    }
   if (extra_) {
     std::fill(f_extra_.begin(), f_extra_.end(), 0.0);
     extra_(x_.data(), v_old_.data(), f_extra_.data());

@@ -57,8 +57,12 @@ struct StepView {
 struct PressureRegion {
   std::string name;
   std::vector<std::array<int, 3>> triangles;  // faces of a closed compartment (or open sheet)
+  std::vector<std::vector<int>> lids;         // oriented lid rings closing it (geometry::Lid)
   double gauge_pressure = 0;                  // p - p_a [Pa], set by the driver each step
 };
+
+// Enclosed volume of a region's triangles and lids at x (#nodes*3 [m]) [m^3].
+double region_volume(const PressureRegion& region, const double* x);
 
 class Simulation {
  public:

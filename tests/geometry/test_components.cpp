@@ -445,4 +445,37 @@ BOOST_AUTO_TEST_CASE(paper_antenna_counts) {
   BOOST_TEST(torus.num_triangles() + reflector.num_triangles() + 3 * tube.num_triangles() == 1152);
 }
 
+// ---------------------------------------------------------------------------- lidded tube
+// Counts, lids on the compartment boundaries, every compartment closed: its volume is the prism
+// over the rings' regular polygon, and the sum is the whole tube's.
+BOOST_AUTO_TEST_CASE(lidded_tube_compartments_are_closed_by_lids) {
+  const double r = 0.012, L = 0.3, h = 0.005;
+  const int n = 3;
+  const Mesh m = geometry::make_lidded_tube(r, L, h, n);
+  const int sectors = static_cast<int>(m.node_groups.at("start_rim").size());
+  BOOST_TEST(sectors % 4 == 0);
+  BOOST_TEST(sectors >= 2 * M_PI * r / h);
+  const int rings = m.num_nodes() / sectors;
+  BOOST_TEST(m.num_nodes() == rings * sectors);
+  BOOST_TEST(m.num_triangles() == 2 * (rings - 1) * sectors);
+  BOOST_TEST((rings - 1) % n == 0);
+  BOOST_TEST(m.lids.size() == std::size_t(n + 1));
+  BOOST_TEST(m.compartments.size() == std::size_t(n));
+  const double polygon = 0.5 * sectors * r * r * std::sin(2 * M_PI / sectors);
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const auto& c = m.compartments.at("c" + std::to_string(k));
+    const double v = geometry::compartment_volume(m, c, m.positions);
+    BOOST_TEST(v == polygon * L / n, boost::test_tools::tolerance(1e-12));
+    // translation invariance = closed surface
+    std::vector<geometry::Vec3> shifted = m.positions;
+    for (auto& p : shifted) p += geometry::Vec3(0.3, -0.2, 0.7);
+    BOOST_TEST(std::abs(geometry::compartment_volume(m, c, shifted) - v) < 1e-10 * v);
+    sum += v;
+  }
+  BOOST_TEST(sum == polygon * L, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(m.lids[geometry::lid_index(m, "bulkhead_0")].ring.front() == (rings - 1) / n * sectors);
+  BOOST_CHECK_THROW(geometry::lid_index(m, "nope"), std::invalid_argument);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
