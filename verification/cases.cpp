@@ -23,6 +23,7 @@ CaseResult gas_cost_accuracy_case(const CaseContext&);
 CaseResult gas_stiff_case(const CaseContext&);
 CaseResult gas_two_chamber_case(const CaseContext&);
 CaseResult zfold_tube_case(const CaseContext&);
+CaseResult curvefold_tube_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -46,6 +47,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"gas_stiff", "stiff chain: explicit methods vs BDF", gas_stiff_case},
       {"gas_two_chamber", "paper Fig 12 set-up: opening at 0.9 s, 35 kPa (calibrated inlet)", gas_two_chamber_case},
       {"zfold_tube", "4-link Z-folded tube inflated to straight: length, volume, no intersection", zfold_tube_case},
+      {"curvefold_tube", "8-chamber curve-folded tube (Fig 14) deploys chamber by chamber: length, volume, no intersection", curvefold_tube_case},
   };
   return cases;
 }
