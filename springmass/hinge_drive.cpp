@@ -1,0 +1,119 @@
+#include "springmass/hinge_drive.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace springmass {
+
+using geometry::Vec3;
+
+Vec3 ring_centroid(const std::vector<int>& nodes, const double* x) {
+  Vec3 c = Vec3::Zero();
+  for (int i : nodes) c += Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  return c / static_cast<double>(nodes.size());
+}
+
+HingeDrive::HingeDrive(HingeRings rings, const Vec3& hinge_axis, const double* x0, int num_nodes,
+                       const hinge::HingeLaw& law)
+    : rings_(std::move(rings)), law_(law) {
+  hinge::validate(law_);
+  const std::pair<const char*, const std::vector<int>*> sets[] = {
+      {"near_a", &rings_.near_a}, {"far_a", &rings_.far_a}, {"near_b", &rings_.near_b}, {"far_b", &rings_.far_b}};
+  for (const auto& [name, set] : sets) {
+    if (set->empty()) throw std::invalid_argument(std::string("hinge rings.") + name + ": empty");
+    for (int i : *set)
+      if (i < 0 || i >= num_nodes)
+        throw std::invalid_argument(std::string("hinge rings.") + name + ": node " + std::to_string(i) +
+                                    " outside [0, " + std::to_string(num_nodes) + ")");
+  }
+  if (!(hinge_axis.norm() > 0)) throw std::invalid_argument("hinge axis: must be non-zero");
+  axis_ = hinge_axis.normalized();
+  const Vec3 da = link_direction(rings_.near_a, rings_.far_a, x0);
+  const Vec3 db = link_direction(rings_.near_b, rings_.far_b, x0);
+  if (da.norm() == 0 || db.norm() == 0)
+    throw std::invalid_argument("hinge rings: near and far ring of a link have the same centroid");
+  if (da.cross(db).dot(axis_) < 0) axis_ = -axis_;  // theta(x0) in [0, pi]
+  last_angle_ = fold_angle(x0);
+}
+
+Vec3 HingeDrive::link_direction(const std::vector<int>& near, const std::vector<int>& far,
+                                const double* x) const {
+  return ring_centroid(far, x) - ring_centroid(near, x);
+}
+
+double HingeDrive::fold_angle(const double* x) const {
+  Vec3 da = link_direction(rings_.near_a, rings_.far_a, x);
+  Vec3 db = link_direction(rings_.near_b, rings_.far_b, x);
+  da -= da.dot(axis_) * axis_;  // the turn about the axis
+  db -= db.dot(axis_) * axis_;
+  const double theta = std::atan2(da.cross(db).dot(axis_), da.dot(db));
+  return theta < 0 ? theta + 2 * M_PI : theta;
+}
+
+void HingeDrive::update_axis(const double* x) {
+  const Vec3 da = link_direction(rings_.near_a, rings_.far_a, x);
+  const Vec3 db = link_direction(rings_.near_b, rings_.far_b, x);
+  const Vec3 c = da.cross(db);
+  if (c.norm() <= 1e-3 * da.norm() * db.norm()) return;  // (anti-)parallel links: keep the axis
+  axis_ = (c.dot(axis_) >= 0 ? 1.0 : -1.0) * c.normalized();
+}
+
+namespace {
+// f += the minimum-norm couple of moment vector `moment` w [N m] on `nodes` (see the header):
+// f_i = mu x r_i, r_i = x_i - centroid, J mu = moment w, J = sum (|r_i|^2 I - r_i r_i^T).
+void add_ring_couple(const std::vector<int>& nodes, const Vec3& w, double moment, const double* x,
+                     double* f) {
+  const Vec3 c = ring_centroid(nodes, x);
+  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+  for (int i : nodes) {
+    const Vec3 r = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c;
+    J += r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(J);
+  if (ldlt.info() != Eigen::Success || !(std::abs(J.determinant()) > 1e-12 * std::pow(J.trace(), 3)))
+    throw std::runtime_error("hinge drive: ring nodes are collinear (no couple can act on them)");
+  const Vec3 mu = ldlt.solve(moment * w);
+  for (int i : nodes) {
+    const Vec3 fi = mu.cross(Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - c);
+    for (int d = 0; d < 3; ++d) f[3 * i + d] += fi[d];
+  }
+}
+}  // namespace
+
+void HingeDrive::add_couple(const double* x, double moment, double* f) const {
+  add_ring_couple(rings_.near_b, axis_, moment, x, f);
+  add_ring_couple(rings_.near_a, axis_, -moment, x, f);
+}
+
+double HingeDrive::apply(const double* x, double gauge_pressure, double* f) {
+  update_axis(x);
+  last_angle_ = fold_angle(x);
+  last_moment_ = hinge::hinge_moment(law_, last_angle_, gauge_pressure);
+  if (last_moment_ != 0) add_couple(x, last_moment_, f);
+  return last_moment_;
+}
+
+std::vector<int> tube_ring_nodes(const geometry::Mesh& reference, double z, double min_radius,
+                                 double tol) {
+  double level = std::numeric_limits<double>::quiet_NaN(), best = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : reference.positions) {
+    if (std::hypot(p.x(), p.y()) < min_radius) continue;
+    if (std::abs(p.z() - z) < best) best = std::abs(p.z() - z), level = p.z();
+  }
+  std::vector<int> nodes;
+  for (int i = 0; i < reference.num_nodes(); ++i) {
+    const Vec3& p = reference.positions[i];
+    if (std::hypot(p.x(), p.y()) >= min_radius && std::abs(p.z() - level) <= tol) nodes.push_back(i);
+  }
+  if (nodes.empty())
+    throw std::invalid_argument("tube_ring_nodes: no node at radius >= " + std::to_string(min_radius));
+  return nodes;
+}
+
+}  // namespace springmass
