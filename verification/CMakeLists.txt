@@ -10,7 +10,8 @@ target_compile_definitions(verification PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SO
 foreach(id hencky capped_cylinder timestep_stability
            fold_volumes fold_isometry fold_no_intersection fold_antenna_envelope
            contact_sheet_drop contact_momentum contact_no_intersection contact_stability_map
-           gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber)
+           gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber
+           hinge_law)
   add_test(NAME verify_${id}
            COMMAND inflate verify ${id} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
   set_tests_properties(verify_${id} PROPERTIES LABELS verification)

@@ -22,6 +22,7 @@ CaseResult gas_integrators_agree_case(const CaseContext&);
 CaseResult gas_cost_accuracy_case(const CaseContext&);
 CaseResult gas_stiff_case(const CaseContext&);
 CaseResult gas_two_chamber_case(const CaseContext&);
+CaseResult hinge_law_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -44,6 +45,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"gas_cost_accuracy", "error vs RHS evaluations and wall time, per integrator", gas_cost_accuracy_case},
       {"gas_stiff", "stiff chain: explicit methods vs BDF", gas_stiff_case},
       {"gas_two_chamber", "paper Fig 12 set-up: opening at 0.9 s, 35 kPa (calibrated inlet)", gas_two_chamber_case},
+      {"hinge_law", "exact wrinkling-cantilever curve Y*(T) (Eq 25-29) vs the fitted and the paper's Eq 30", hinge_law_case},
   };
   return cases;
 }
