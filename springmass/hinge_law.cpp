@@ -166,6 +166,13 @@ double tip_slope(double T, double nu) {
   return std::copysign((0.5 * lo * lo + wrinkled) / t, T);
 }
 
+double slope_at(double T, double xi, double nu) {
+  if (!(xi >= 0 && xi <= 1)) throw std::invalid_argument("hinge::slope_at: xi must be in [0, 1]");
+  if (T == 0) return 0.0;
+  const double t_xi = T * (1 - xi);
+  return (T * tip_slope(T, nu) - t_xi * tip_slope(t_xi, nu)) / T;
+}
+
 double exponential_law(double tip_slope, double a) { return 1 - std::exp(-a * tip_slope); }
 
 SlopeTable tip_slope_table(double nu, int n, double t_max) {

@@ -46,6 +46,11 @@ double curvature(double T, double nu);
 // point; GSL QAGS on the wrinkled part), T/2 below the onset. Odd in T; throws if |T| >= 1.
 double tip_slope(double T, double nu);
 
+// Slope Y'(xi) of the same cantilever at xi = x / l in [0, 1] (base T, moment T (1 - xi)):
+// Y'(xi) = int_0^xi F(T (1 - s)) ds = (T Y*(T) - T_xi Y*(T_xi)) / T, T_xi = T (1 - xi).
+// Y'(1) = Y*(T); unwrinkled Y'(xi) = T (xi - xi^2/2).
+double slope_at(double T, double xi, double nu);
+
 // Eq 30: T = 1 - exp(-a Y*).
 double exponential_law(double tip_slope, double a);
 

@@ -23,6 +23,7 @@ CaseResult gas_cost_accuracy_case(const CaseContext&);
 CaseResult gas_stiff_case(const CaseContext&);
 CaseResult gas_two_chamber_case(const CaseContext&);
 CaseResult hinge_law_case(const CaseContext&);
+CaseResult cantilever_springmass_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -46,6 +47,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"gas_stiff", "stiff chain: explicit methods vs BDF", gas_stiff_case},
       {"gas_two_chamber", "paper Fig 12 set-up: opening at 0.9 s, 35 kPa (calibrated inlet)", gas_two_chamber_case},
       {"hinge_law", "exact wrinkling-cantilever curve Y*(T) (Eq 25-29) vs the fitted and the paper's Eq 30", hinge_law_case},
+      {"cantilever_springmass", "pressurised wrinkling tube cantilever (spring-mass, tension field) vs the exact Y*(T)", cantilever_springmass_case},
   };
   return cases;
 }

@@ -148,6 +148,20 @@ BOOST_AUTO_TEST_CASE(tip_slope_matches_quadrature_in_the_wrinkle_angle) {
   BOOST_TEST(tip_slope(-0.6, nu) == -tip_slope(0.6, nu));
 }
 
+BOOST_AUTO_TEST_CASE(slope_along_the_cantilever) {
+  const double nu = 0.3;
+  BOOST_TEST(slope_at(0.15, 1.0, nu) == tip_slope(0.15, nu));
+  BOOST_TEST(std::abs(slope_at(0.9, 1.0, nu) - tip_slope(0.9, nu)) <= 1e-15);
+  for (double xi : {0.0, 0.3, 0.9})  // unwrinkled: Y' = T (xi - xi^2 / 2)
+    BOOST_TEST(std::abs(slope_at(0.15, xi, nu) - 0.15 * (xi - 0.5 * xi * xi)) <= 1e-16);
+  // dY'/dxi = F(T (1 - xi)) (central differences, wrinkled near the base)
+  const double T = 0.8, h = 1e-5;
+  for (double xi : {0.1, 0.5, 0.8}) {
+    const double fd = (slope_at(T, xi + h, nu) - slope_at(T, xi - h, nu)) / (2 * h);
+    BOOST_TEST(std::abs(fd / curvature(T * (1 - xi), nu) - 1) <= 1e-6);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(small_slope_fit_gives_a_equal_2) {
   // For T <= T_on, Y* = T/2: the per-point exponent a(T) = -ln(1-T)/Y* lies in [2, 2 (1 + T)];
   // the least-squares a of a one-parameter monotone family lies between the per-point values.
