@@ -54,6 +54,7 @@ double ring_tan_psi(const std::vector<int>& nodes, const std::vector<double>& x)
 
 struct StagePoint {
   double T_target = 0, T = 0, slope = 0, exact = 0, exact_strain = 0, hold = 0;
+  double segment = 0, segment_exact = 0;  // Y'(xi) - Y'(xi_inner), measured and exact
   double wrinkled_min_T = NAN;  // smallest local T of a wrinkled interior wall element
   double interior_max_T = 0;    // largest local T of any interior wall element
   int wrinkled = 0;
@@ -102,6 +103,10 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
   const double z_meas_ref = s.length - s.radius;
   const std::vector<int> meas_ring = springmass::tube_ring_nodes(mesh, z_meas_ref, 0.99 * s.radius);
   const double z_meas = mesh.positions[meas_ring[0]].z();
+  // A second ring 2 r from the base: the rotation between the two rings is free of the clamp's
+  // own rotation.
+  const std::vector<int> inner_ring = springmass::tube_ring_nodes(mesh, 2 * s.radius, 0.99 * s.radius);
+  const double z_inner = mesh.positions[inner_ring[0]].z();
   // Wall moment at a section z [N m]: the tip load about the section centroid (the pressure on
   // the part beyond a cut acts through the cut's centroid).
   auto moment_at = [&](double z) {
@@ -138,6 +143,8 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
   const double slope_scale = E * t / (p * length);  // Y' = slope_scale tan psi
   const double xi = z_meas / s.length;
   const double tan0 = ring_tan_psi(meas_ring, sim.positions());
+  const double tan0_inner = ring_tan_psi(inner_ring, sim.positions());
+  const double xi_inner = z_inner / s.length;
   const double inflation_residual = sim.relative_residual();
   if (!ctx.quiet)
     std::cerr << "  " << mesh.num_nodes() << " nodes, dt " << dt << " s; inflated r = " << radius << " m, L = "
@@ -173,7 +180,9 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
     }
     sp.slope = slope_scale * (ring_tan_psi(meas_ring, sim.positions()) - tan0);
     sp.T = moment_at(0.0) / mmax;
+    sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, sim.positions()) - tan0_inner);
     if (sp.T < 1) {
+      sp.segment_exact = hinge::slope_at(sp.T, xi, nu_stress_criterion) - hinge::slope_at(sp.T, xi_inner, nu_stress_criterion);
       sp.exact = hinge::slope_at(sp.T, xi, nu_stress_criterion);
       sp.exact_strain = hinge::slope_at(sp.T, xi, nu);
     }
@@ -189,7 +198,7 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
       if (!(local >= sp.wrinkled_min_T)) sp.wrinkled_min_T = local;
     }
     if (!ctx.quiet)
-      std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  wrinkled " << sp.wrinkled
+      std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  segment/exact " << sp.segment / sp.segment_exact << "  wrinkled " << sp.wrinkled
                 << "  hold " << sp.hold << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
     pts.push_back(sp);
     if (!sp.steady || sim.non_finite()) {
@@ -209,18 +218,20 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
       break;
     }
   const double onset_ref = hinge::onset_moment_ratio(nu_stress_criterion);
-  double worst = 0, worst_strain = 0, worst_elastic = 0, highest_steady = 0;
+  double worst = 0, worst_strain = 0, worst_elastic = 0, worst_segment = 0, highest_steady = 0;
   std::vector<std::vector<double>> rows;
   for (const auto& sp : pts) {
-    rows.push_back({sp.T, sp.slope, sp.exact, sp.exact_strain, sp.steady ? 1.0 : 0.0, static_cast<double>(sp.wrinkled)});
+    rows.push_back({sp.T, sp.slope, sp.exact, sp.exact_strain, sp.steady ? 1.0 : 0.0, static_cast<double>(sp.wrinkled),
+                    sp.segment, sp.segment_exact});
     if (!sp.steady) continue;
     highest_steady = std::max(highest_steady, sp.T_target);
     if (sp.T > 0.9 + 1e-9) continue;
     worst = std::max(worst, std::abs(sp.slope / sp.exact - 1));
+    worst_segment = std::max(worst_segment, std::abs(sp.segment / sp.segment_exact - 1));
     if (sp.T < 0.45 + 1e-9) worst_elastic = std::max(worst_elastic, std::abs(sp.slope / sp.exact - 1));
     worst_strain = std::max(worst_strain, std::abs(sp.slope / sp.exact_strain - 1));
   }
-  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements"}, rows);
+  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements", "segment", "segment_exact"}, rows);
   std::vector<std::vector<double>> curve;
   for (int k = 0; k <= 400; ++k) {
     const double T = 0.995 * k / 400;
@@ -239,6 +250,8 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
   r.data["onset_strain_criterion"] = hinge::onset_moment_ratio(nu);
   r.data["max_relative_slope_error_vs_strain_criterion_curve"] = worst_strain;
   r.data["collapse_T"] = collapse_T;
+  r.data["xi_inner"] = xi_inner;
+  r.data["max_relative_segment_rotation_error_T_le_0.9"] = worst_segment;
   r.data["highest_steady_target_T"] = highest_steady;
   const double onset_mid = 0.5 * (onset_lo + onset_hi);
   r.at_most("wrinkling onset (bracket midpoint) vs stress-criterion 1/2: |T_on / 0.5 - 1|",
@@ -250,7 +263,11 @@ CaseResult cantilever_springmass_case(const CaseContext& ctx) {
   // (Stage targets: the measured T of a stage is slightly lower, the deflected tip's lever arm
   // being shorter than L.)
   r.at_least("highest stage target T reaching equilibrium", highest_steady, 0.9);
-  r.at_most("max |Y'/Y'_exact - 1| over steady stages with T <= 0.9", worst, 0.10);
+  r.at_most("clamped cantilever: max |Y'/Y'_exact - 1| over steady stages with T <= 0.9", worst, 0.10);
+  // The rotation between the ring 2 r from the base and the measuring ring, against the exact
+  // difference of Y'(xi): the same beam law without the clamp's own boundary layer.
+  r.at_most("interior segment (xi 0.2 .. 0.9): max |rotation / exact - 1| over steady stages with T <= 0.9",
+            worst_segment, 0.10);
   r.at_most("collapse T (first stage without equilibrium)", std::isfinite(collapse_T) ? collapse_T : 2.0, 1.05);
   make_figure(r, ctx, "cantilever_springmass.py",
               {ctx.out_dir + "/cantilever_points.csv", ctx.out_dir + "/cantilever_exact.csv", std::to_string(xi)},
