@@ -1,21 +1,22 @@
 #pragma once
 // Total-Lagrangian St. Venant-Kirchhoff membrane (plane stress) with deal.II: the finite-element
 // reference for springmass::Membrane (issue #6). Public header without deal.II (pimpl): the
-// deal.II code is confined to membrane_fe.cpp.
+// deal.II code is confined to membrane_fe.cpp. Derivation of forces and tangent:
+// papers/fem_reference.md.
 //
-// Model, per linear triangle (P1, one quadrature point; exact for constant-strain cells):
-//   F = sum_a x_a (x) grad N_a        3x3, grad N_a the shape-function gradient on the REFERENCE
-//                                     cell w.r.t. the 3D embedding (tangent to the cell), so F
-//                                     acts on the tangent plane (F P = F)
-//   E = (F^T F - P) / 2               Green-Lagrange strain, P = I - n n^T the tangent projector
-//   S = lambda' tr(E) P + 2 mu E      plane-stress StVK 2nd Piola-Kirchhoff stress,
-//                                     lambda' = 2 lambda mu / (lambda + 2 mu) = nu E / (1 - nu^2),
-//                                     mu = E / (2 (1 + nu))
-//   W = A t (lambda'/2 tr(E)^2 + mu E:E)          strain energy of the cell
-//   f_a = -dW/dx_a = -A t (F S) grad N_a          nodal internal force
-// A = reference cell area, t = thickness. This is the same discrete model as the Green-strain
-// edge-spring membrane (springmass::Membrane with StrainMeasure::green, Wrinkling::none): the
-// edge-spring form is the P1 StVK membrane written in edge strains.
+// Model, per linear triangle (P1, one quadrature point; exact for constant-strain cells), written
+// in an orthonormal frame (e1, e2) of the REFERENCE cell (e1 along the cell's edge 0, as the
+// spring-mass elements):
+//   g_a = (grad N_a . e1, grad N_a . e2)   2D shape gradient of vertex a (from deal.II FEValues)
+//   F = sum_a x_a (x) g_a                  3x2 deformation gradient (reference plane -> space)
+//   E = (F^T F - I) / 2                    Green-Lagrange strain, Voigt e = (E11, E22, 2 E12)
+//   S = D e (StVK, D = plane-stress matrix of Eq 3) or the tension-field law of physics.md §1
+//   W = V w(e),  f_a = -V F S g_a,  V = A t          (fem_reference.md Eq FE-1..FE-3)
+//   K_ab = -df_a/dx_b = V (B_a^T C B_b + (g_a . S g_b) I_3)   (Eq FE-4), C = dS/de
+// With Wrinkling::none this is the same discrete model as the Green-strain edge-spring membrane
+// (springmass::Membrane, StrainMeasure::green): the edge-spring form is the P1 StVK membrane
+// written in edge strains. With Wrinkling::tension_field the stress is springmass's element
+// kernel (springmass/tension_field.hpp), shared so that both solvers use one wrinkling law.
 //
 // The Triangulation<2,3> is built directly from the geometry::Mesh (create_triangulation, one
 // simplex cell per triangle in the mesh's node order): deal.II vertex i = mesh node i, cell c =
@@ -26,17 +27,24 @@
 #include "geometry/mesh.hpp"
 #include "springmass/material.hpp"
 
+#include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
 namespace fem_reference {
+
+// Receives one element matrix: nodes (3 mesh node indices) and K (9x9 row-major, row/column
+// 3a + i = node a, component i) [N/m].
+using ElementMatrixSink = std::function<void(const std::array<int, 3>& nodes, const double* K)>;
 
 class MembraneFE {
  public:
   // Throws std::invalid_argument for an invalid material (springmass::validate), a mesh without
   // triangles, an out-of-range node index, a node used by no triangle or a degenerate triangle;
   // std::runtime_error if deal.II rejects the mesh (message includes deal.II's report).
-  MembraneFE(const geometry::Mesh& reference, const springmass::Material& material);
+  MembraneFE(const geometry::Mesh& reference, const springmass::Material& material,
+             springmass::Wrinkling wrinkling = springmass::Wrinkling::none);
   ~MembraneFE();
   MembraneFE(MembraneFE&&) noexcept;
   MembraneFE& operator=(MembraneFE&&) noexcept;
@@ -47,7 +55,28 @@ class MembraneFE {
   void add_internal_forces(const double* x, double* f) const;
   // Total strain energy [J] at x (#nodes*3 [m]).
   double strain_energy(const double* x) const;
+  // Consistent tangent K = -dF_int/dx at x, element by element (Eq FE-4) [N/m]. For the
+  // tension field the material part C = dS/de is a central difference of the stress kernel
+  // (the law is piecewise smooth); for StVK it is D.
+  void element_tangents(const double* x, const ElementMatrixSink& sink) const;
+  // Geometric stiffness of an isotropic membrane tension N0 [N/m] (S = (N0/t) I) at the
+  // reference: A N0 (g_a . g_b) I_3 per element [N/m] (StaticSolver::prestressed_start).
+  void isotropic_tension_tangents(double N0, const ElementMatrixSink& sink) const;
+  // Per element: 2nd Piola-Kirchhoff stress (S11, S22, S12) [Pa] in the element frame and the
+  // wrinkle state (0 taut, 1 wrinkled, 2 slack) at x.
+  std::array<double, 3> element_stress(const double* x, int cell, int* state = nullptr) const;
+  // Element frame (e1, e2) of the reference cell, 3D unit vectors.
+  std::array<geometry::Vec3, 2> element_frame(int cell) const;
 
+  // Row-sum lumped P1 mass m_i = sum_j integral rho t N_i N_j dA = rho t sum_{k ni i} A_k / 3 [kg],
+  // #nodes, assembled with deal.II FEValues (consistent local mass matrix, then row sums).
+  const std::vector<double>& lumped_masses() const;
+  // Element eigenvalue bound dt = 2 / max_e omega_e of the unstressed, small-strain membrane with
+  // the row-sum mass (same rule as springmass::stable_time_step, with this model's mass) [s].
+  double stable_time_step() const;
+
+  springmass::Wrinkling wrinkling() const;
+  const springmass::Material& material() const;
   int num_nodes() const;
   int num_cells() const;
   // Global DoF g of the DoFHandler -> flat index 3*node + component into x and f (n_dofs =

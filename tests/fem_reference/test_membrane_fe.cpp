@@ -4,6 +4,7 @@
 // and for large (rotation + 10 % strain) deformations; rigid motions give zero force.
 #include "fem_reference/membrane_fe.hpp"
 #include "geometry/shapes.hpp"
+#include "tests/fem_reference/test_support.hpp"
 #include "springmass/membrane.hpp"
 
 #include <boost/test/unit_test.hpp>
@@ -21,14 +22,7 @@ using geometry::Mesh;
 
 namespace {
 
-springmass::Material film() {
-  springmass::Material m;
-  m.youngs_modulus = 2.5e9;
-  m.poisson_ratio = 0.34;
-  m.density = 1420;
-  m.thickness = 25e-6;
-  return m;
-}
+springmass::Material film() { return fem_test::kapton_film(); }
 
 springmass::MembraneModel green_model() {
   springmass::MembraneModel model;
@@ -44,12 +38,7 @@ double mesh_size(const Mesh& mesh) {
   return s;
 }
 
-std::vector<double> flat(const Mesh& mesh) {
-  std::vector<double> x(3 * mesh.num_nodes());
-  for (int i = 0; i < mesh.num_nodes(); ++i)
-    for (int c = 0; c < 3; ++c) x[3 * i + c] = mesh.positions[i][c];
-  return x;
-}
+using fem_test::flat;
 
 // x = Q U X + c + noise: Q a large rotation, U a stretch (10 % strain), noise uniform in
 // [-amp, amp] * mesh size.

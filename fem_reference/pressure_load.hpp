@@ -1,0 +1,34 @@
+#pragma once
+// Follower pressure load of the FE reference and its tangent (physics.md §1 "Pressure load",
+// papers/fem_reference.md Eq FE-5..FE-6). Per face (x0, x1, x2), n2 = (x1 - x0) x (x2 - x0):
+//   f_a = (p - p_a) n2 / 6 on each of its three nodes  = (p - p_a) dV/dx_a, V = (1/6) sum x0.(x1 x x2)
+//   df_a/dx_b = (p - p_a)/6 [x_{b+2} - x_{b+1}]_x      ([v]_x the cross-product matrix, indices mod 3)
+// The same nodal load as springmass::add_pressure_forces (written here again because the two
+// solvers do not depend on each other; the FE side also needs the tangent). No deal.II.
+
+#include "fem_reference/membrane_fe.hpp"
+
+#include <array>
+#include <vector>
+
+namespace fem_reference {
+
+class PressureLoad {
+ public:
+  // triangles: the loaded faces (node index triples, oriented: n2 points to where p pushes).
+  explicit PressureLoad(std::vector<std::array<int, 3>> triangles) : triangles_(std::move(triangles)) {}
+
+  // f += p_gauge * dV/dx; x, f: #nodes*3 [m], [N]; p_gauge [Pa].
+  void add_forces(double p_gauge, const double* x, double* f) const;
+  // Element matrices of K_p = -df/dx (9x9 per face, not symmetric) [N/m].
+  void element_tangents(double p_gauge, const double* x, const ElementMatrixSink& sink) const;
+  // Enclosed volume (1/6) sum x0.(x1 x x2) [m^3] at x.
+  double volume(const double* x) const;
+
+  const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
+
+ private:
+  std::vector<std::array<int, 3>> triangles_;
+};
+
+}  // namespace fem_reference
