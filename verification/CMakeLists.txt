@@ -1,8 +1,8 @@
 # Verification cases (data + criterion), the runner and the exact solutions they compare with.
 file(GLOB case_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*/case.cpp)
-add_library(verification STATIC runner.cpp cases.cpp exact/hencky.cpp ${case_sources})
+add_library(verification STATIC runner.cpp cases.cpp fem_support.cpp exact/hencky.cpp ${case_sources})
 target_include_directories(verification PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(verification PUBLIC inflate_driver gas nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
+target_link_libraries(verification PUBLIC inflate_driver fem_reference gas nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
 target_compile_definitions(verification PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 INFLATE_PYTHON="${INFLATE_PYTHON}")
 
@@ -10,7 +10,8 @@ target_compile_definitions(verification PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SO
 foreach(id hencky capped_cylinder timestep_stability
            fold_volumes fold_isometry fold_no_intersection fold_antenna_envelope
            contact_sheet_drop contact_momentum contact_no_intersection contact_stability_map
-           gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber)
+           gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber
+           fem_cst_equivalence fem_hencky speed_accuracy_hencky)
   add_test(NAME verify_${id}
            COMMAND inflate verify ${id} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
   set_tests_properties(verify_${id} PROPERTIES LABELS verification)

@@ -22,6 +22,9 @@ CaseResult gas_integrators_agree_case(const CaseContext&);
 CaseResult gas_cost_accuracy_case(const CaseContext&);
 CaseResult gas_stiff_case(const CaseContext&);
 CaseResult gas_two_chamber_case(const CaseContext&);
+CaseResult fem_cst_equivalence_case(const CaseContext&);
+CaseResult fem_hencky_case(const CaseContext&);
+CaseResult speed_accuracy_hencky_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -44,6 +47,9 @@ const std::vector<CaseInfo>& all_cases() {
       {"gas_cost_accuracy", "error vs RHS evaluations and wall time, per integrator", gas_cost_accuracy_case},
       {"gas_stiff", "stiff chain: explicit methods vs BDF", gas_stiff_case},
       {"gas_two_chamber", "paper Fig 12 set-up: opening at 0.9 s, 35 kPa (calibrated inlet)", gas_two_chamber_case},
+      {"fem_cst_equivalence", "FE membrane forces = spring-mass forces on the same meshes (Green, tension field, linear CST)", fem_cst_equivalence_case},
+      {"fem_hencky", "FE static and explicit vs Hencky's exact solution and vs spring-mass (convergence)", fem_hencky_case},
+      {"speed_accuracy_hencky", "error vs wall time: spring-mass explicit, FE explicit, FE static", speed_accuracy_hencky_case},
   };
   return cases;
 }

@@ -3,6 +3,7 @@ import csv
 import sys
 
 import matplotlib.pyplot as plt
+from plot_common import finish
 
 path, xcol, ycol, title, xlabel, ylabel, png = sys.argv[1:8]
 rows = list(csv.DictReader(open(path)))
@@ -12,10 +13,4 @@ fig, ax = plt.subplots(figsize=(6, 4.5))
 ax.loglog(x, y, "o-", label="spring-mass (Green CST springs)")
 ref = [y[-1] * (xi / x[-1]) ** 2 for xi in x]
 ax.loglog(x, ref, "k--", lw=0.8, label="slope 2")
-ax.set_xlabel(xlabel)
-ax.set_ylabel(ylabel)
-ax.set_title(title)
-ax.grid(True, which="both", lw=0.3)
-ax.legend()
-fig.tight_layout()
-fig.savefig(png, dpi=130)
+finish(fig, ax, title, xlabel, ylabel, png)

@@ -27,8 +27,7 @@ HenckyLevel run_hencky_level(const CaseContext& ctx, const inflate_app::Scene& b
   lv.steps = res.simulation->steps_taken();
   lv.wall_time = res.summary.value("wall_time_s", 0.0);
   lv.status = res.status;
-  const int c = run.mesh.node_groups.at("centre").front();
-  lv.centre_deflection = res.final_positions[3 * c + 2] - run.mesh.positions[c].z();
+  lv.centre_deflection = hencky_centre_deflection(run.mesh, res.final_positions);
   for (int i = 0; i < run.mesh.num_nodes(); ++i) {
     lv.radius.push_back(std::hypot(run.mesh.positions[i].x(), run.mesh.positions[i].y()));
     lv.deflection.push_back(res.final_positions[3 * i + 2] - run.mesh.positions[i].z());
@@ -36,19 +35,40 @@ HenckyLevel run_hencky_level(const CaseContext& ctx, const inflate_app::Scene& b
   return lv;
 }
 
+HenckySetup hencky_setup(const CaseContext& ctx) {
+  HenckySetup s;
+  s.base = inflate_app::load_scene(ctx.source_case_dir("hencky") + "/scene.json");
+  const auto& mat = s.base.membrane.material;
+  s.radius = s.base.mesh.radius;
+  s.exact = solve_hencky(mat.poisson_ratio);
+  s.w_exact = s.exact.centre_deflection(s.radius, s.base.pressure.gauge, mat.youngs_modulus, mat.thickness);
+  return s;
+}
+
+std::vector<double> hencky_divisions(bool full) {
+  std::vector<double> divisions = {4, 6, 8, 12, 16, 24, 32};
+  if (full) divisions.insert(divisions.end(), {48, 64, 96});
+  return divisions;
+}
+
+double hencky_centre_deflection(const geometry::Mesh& mesh, const std::vector<double>& x) {
+  const int c = mesh.node_groups.at("centre").front();
+  return x[3 * c + 2] - mesh.positions[c].z();
+}
+
 CaseResult hencky_case(const CaseContext& ctx) {
   CaseResult r;
-  const inflate_app::Scene base = inflate_app::load_scene(ctx.case_dir + "/scene.json");
+  const HenckySetup setup = hencky_setup(ctx);
+  const inflate_app::Scene& base = setup.base;
   const auto& mat = base.membrane.material;
-  const double a = base.mesh.radius, p = base.pressure.gauge;
-  const HenckySolution exact = solve_hencky(mat.poisson_ratio);
-  const double w_exact = exact.centre_deflection(a, p, mat.youngs_modulus, mat.thickness);
+  const double a = setup.radius, p = base.pressure.gauge;
+  const HenckySolution& exact = setup.exact;
+  const double w_exact = setup.w_exact;
   r.data["hencky_coefficient"] = exact.coefficient;
   r.data["hencky_s0"] = exact.s0;
   r.data["exact_centre_deflection_m"] = w_exact;
 
-  std::vector<double> divisions = {4, 6, 8, 12, 16, 24, 32};
-  if (ctx.full) divisions.insert(divisions.end(), {48, 64, 96});
+  const std::vector<double> divisions = hencky_divisions(ctx.full);
   std::vector<double> h, err;
   std::vector<std::vector<double>> rows;
   HenckyLevel finest;

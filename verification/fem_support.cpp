@@ -1,0 +1,65 @@
+#include "verification/fem_support.hpp"
+
+#include "fem_reference/explicit_solver.hpp"
+#include "fem_reference/static_solver.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace verification {
+
+FemProblem make_fem_problem(const inflate_app::PreparedRun& run) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FemProblem p;
+  const inflate_app::Scene& sc = run.scene;
+  p.model = std::make_unique<fem_reference::MembraneFE>(run.mesh, sc.membrane.material, sc.membrane.wrinkling);
+  p.load = std::make_unique<fem_reference::PressureLoad>(run.pressure_triangles);
+  for (const inflate_app::FixedSpec& f : sc.fixed)
+    for (int node : run.mesh.node_groups.at(f.group))
+      for (int c = 0; c < 3; ++c)
+        if (f.components[c]) p.fixed.push_back({node, c});
+  const int n = run.mesh.num_nodes();
+  p.reference.resize(3 * n);
+  p.initial.resize(3 * n);
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      p.reference[3 * i + c] = run.mesh.positions[i][c];
+      p.initial[3 * i + c] = run.initial_positions[i][c];
+    }
+  p.setup_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return p;
+}
+
+FemOutcome run_fem_static(const inflate_app::PreparedRun& run, FemProblem& p) {
+  const auto t0 = std::chrono::steady_clock::now();
+  fem_reference::StaticSolver newton(*p.model, *p.load);
+  for (const auto& f : p.fixed) newton.fix_dof(f[0], f[1]);
+  const double pg = run.scene.pressure.gauge;
+  FemOutcome o;
+  o.x = newton.prestressed_start(pg, p.initial);
+  const fem_reference::NewtonReport rep = newton.solve(pg, o.x);
+  o.status = rep.converged ? "converged" : "failed: " + rep.message;
+  o.steps = rep.iterations;
+  o.load_steps = rep.load_steps;
+  o.residual = rep.residual;
+  o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+FemOutcome run_fem_explicit(const inflate_app::PreparedRun& run, FemProblem& p) {
+  const inflate_app::Scene& sc = run.scene;
+  FemOutcome o;
+  o.dt = sc.time.dt > 0 ? sc.time.dt : sc.time.dt_safety * p.model->stable_time_step();
+  fem_reference::ExplicitSolver ex(*p.model, p.initial, o.dt, sc.damping_alpha);
+  for (const auto& f : p.fixed) ex.fix_dof(f[0], f[1]);
+  ex.add_pressure(p.load.get(), sc.pressure.gauge);
+  const fem_reference::RelaxationResult r =
+      fem_reference::relax_to_steady(ex, p.reference, sc.damping_alpha, sc.time.end, sc.time.steady_tolerance);
+  o.x = ex.positions();
+  o.status = r.status;
+  o.steps = r.steps;
+  o.wall_time = r.wall_time;
+  return o;
+}
+
+}  // namespace verification
