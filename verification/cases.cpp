@@ -25,6 +25,7 @@ CaseResult gas_two_chamber_case(const CaseContext&);
 CaseResult fem_cst_equivalence_case(const CaseContext&);
 CaseResult fem_hencky_case(const CaseContext&);
 CaseResult speed_accuracy_hencky_case(const CaseContext&);
+CaseResult fem_capped_cylinder_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -50,6 +51,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"fem_cst_equivalence", "FE membrane forces = spring-mass forces on the same meshes (Green, tension field, linear CST)", fem_cst_equivalence_case},
       {"fem_hencky", "FE static and explicit vs Hencky's exact solution and vs spring-mass (convergence)", fem_hencky_case},
       {"speed_accuracy_hencky", "error vs wall time: spring-mass explicit, FE explicit, FE static", speed_accuracy_hencky_case},
+      {"fem_capped_cylinder", "FE static (Newton) closed cylinder under pressure vs p r / t and p r / 2t", fem_capped_cylinder_case},
   };
   return cases;
 }

@@ -1,12 +1,14 @@
-"""Wall stresses of the capped cylinder: cylinder_stress.py STRUCTURED_CSV UNSTRUCTURED_CSV LENGTH PNG."""
+"""Wall stresses of the capped cylinder: cylinder_stress.py CSV_LEFT CSV_RIGHT LENGTH [TITLE_LEFT TITLE_RIGHT] PNG
+(default titles: structured / unstructured wall)."""
 import csv
 import sys
 
 import matplotlib.pyplot as plt
 
-paths, length, png = sys.argv[1:3], float(sys.argv[3]), sys.argv[4]
+paths, length, png = sys.argv[1:3], float(sys.argv[3]), sys.argv[-1]
+titles = sys.argv[4:6] if len(sys.argv) == 7 else ["structured (transfinite) wall", "unstructured (Frontal-Delaunay) wall"]
 fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-for ax, path, title in zip(axes, paths, ["structured (transfinite) wall", "unstructured (Frontal-Delaunay) wall"]):
+for ax, path, title in zip(axes, paths, titles):
     rows = list(csv.DictReader(open(path)))
     z = [float(r["z"]) / length for r in rows]
     ax.plot(z, [float(r["hoop_over_exact"]) for r in rows], ".", ms=2, label=r"$\sigma_\theta / (pr/t)$")

@@ -3,41 +3,24 @@
 
 #include "apps/run_driver.hpp"
 #include "verification/case.hpp"
+#include "verification/cases/capped_cylinder/cylinder_case.hpp"
 
 #include <cmath>
 #include <iostream>
 
 namespace verification {
 
-namespace {
-
-struct WallStress {
-  double worst_hoop = 0, worst_axial = 0, mean_hoop = 0, mean_axial = 0, rms_hoop = 0, rms_axial = 0;
-  int compared = 0;
-  std::string status;
-  long steps = 0;
-};
-
-// One run; element stresses of the wall (PK2, hoop and axial components) against the thin-wall
-// values, written to csv; statistics over z in [L/4, 3L/4].
-WallStress run_cylinder(const CaseContext& ctx, const inflate_app::Scene& sc, const std::string& name) {
-  const inflate_app::PreparedRun run = inflate_app::prepare_run(sc);
-  inflate_app::RunOptions opt;
-  opt.quiet = ctx.quiet;
-  inflate_app::RunResult res = inflate_app::run_springmass(run, ctx.out_dir + "/" + name, opt);
-  const auto& sim = *res.simulation;
+// Element stresses of the wall against the thin-wall values, csv, statistics over z in [L/4, 3L/4].
+WallStress wall_stress(const CaseContext& ctx, const geometry::Mesh& mesh, const inflate_app::Scene& sc,
+                       const std::string& name, const std::function<std::array<double, 9>(int)>& global_stress) {
   const double R = sc.mesh.radius, L = sc.mesh.length, p = sc.pressure.gauge, t = sc.membrane.material.thickness;
   const double hoop_exact = p * R / t, axial_exact = p * R / (2 * t);
   WallStress w;
-  w.status = res.status;
-  w.steps = sim.steps_taken();
   std::vector<std::vector<double>> rows;
-  for (int e : run.mesh.element_groups.at("wall")) {
-    const auto& tri = run.mesh.triangles[e];
-    const geometry::Vec3 c =
-        (run.mesh.positions[tri[0]] + run.mesh.positions[tri[1]] + run.mesh.positions[tri[2]]) / 3.0;
-    const springmass::ElementState s = sim.membrane().element_state(res.final_positions.data(), e);
-    const auto S = springmass::local_to_global(sim.membrane().frames()[e], s.stress, false);
+  for (int e : mesh.element_groups.at("wall")) {
+    const auto& tri = mesh.triangles[e];
+    const geometry::Vec3 c = (mesh.positions[tri[0]] + mesh.positions[tri[1]] + mesh.positions[tri[2]]) / 3.0;
+    const std::array<double, 9> S = global_stress(e);
     const geometry::Vec3 th = geometry::Vec3(-c.y(), c.x(), 0).normalized();
     double s_hoop = 0;
     for (int i = 0; i < 3; ++i)
@@ -66,6 +49,24 @@ nlohmann::json to_json(const WallStress& w) {
   return {{"max_hoop_error", w.worst_hoop},   {"max_axial_error", w.worst_axial}, {"mean_hoop_error", w.mean_hoop},
           {"mean_axial_error", w.mean_axial}, {"rms_hoop_error", w.rms_hoop},     {"rms_axial_error", w.rms_axial},
           {"elements_compared", w.compared},  {"status", w.status},               {"steps", w.steps}};
+}
+
+namespace {
+
+// One spring-mass run; PK2 element stresses in global reference coordinates.
+WallStress run_cylinder(const CaseContext& ctx, const inflate_app::Scene& sc, const std::string& name) {
+  const inflate_app::PreparedRun run = inflate_app::prepare_run(sc);
+  inflate_app::RunOptions opt;
+  opt.quiet = ctx.quiet;
+  inflate_app::RunResult res = inflate_app::run_springmass(run, ctx.out_dir + "/" + name, opt);
+  const auto& sim = *res.simulation;
+  WallStress w = wall_stress(ctx, run.mesh, sc, name, [&](int e) {
+    const springmass::ElementState s = sim.membrane().element_state(res.final_positions.data(), e);
+    return springmass::local_to_global(sim.membrane().frames()[e], s.stress, false);
+  });
+  w.status = res.status;
+  w.steps = sim.steps_taken();
+  return w;
 }
 
 }  // namespace
