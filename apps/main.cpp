@@ -3,6 +3,7 @@
 
 #include "apps/gas_driver.hpp"
 #include "apps/mesh_builder.hpp"
+#include "apps/fem_run.hpp"
 #include "apps/run_driver.hpp"
 #include "apps/scene.hpp"
 #include "verification/case.hpp"
@@ -80,11 +81,19 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       const inflate_app::Scene scene = inflate_app::load_scene(scene_path);
-      if (solver == "fem") {
-        std::cerr << "inflate run: --solver fem: the finite-element reference is not built yet (issue #6)\n";
-        return 2;
-      }
       const inflate_app::PreparedRun prepared = inflate_app::prepare_run(scene);  // validates before DIR exists
+      if (solver == "fem") {
+        inflate_app::check_fem_scene(prepared);  // also before DIR exists
+        inflate_app::RunOptions opt;
+        opt.quiet = quiet;
+        const auto result = inflate_app::run_fem(prepared, out_dir, opt);
+        if (!result.complete) {
+          std::cerr << "inflate run --solver fem: " << result.summary.value("message", std::string("run failed"))
+                    << "; outputs so far kept in " << out_dir << " (summary.json: complete = false)\n";
+          return 1;
+        }
+        return 0;
+      }
       inflate_app::RunOptions opt;
       opt.quiet = quiet;
       opt.annotate = annotate_hencky;

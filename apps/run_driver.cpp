@@ -100,9 +100,8 @@ PreparedRun prepare_run(const Scene& scene) {
   return run;
 }
 
-namespace {
-
-void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
+void write_json_atomically(const std::string& path_name, const nlohmann::json& j) {
+  const fs::path path(path_name);
   const fs::path tmp = path.string() + ".tmp";
   {
     std::ofstream out(tmp);
@@ -111,6 +110,32 @@ void write_json_atomically(const fs::path& path, const nlohmann::json& j) {
   }
   fs::rename(tmp, path);
 }
+
+std::vector<std::pair<std::string, int>> probe_nodes(const geometry::Mesh& mesh) {
+  std::vector<std::pair<std::string, int>> probes;
+  for (const auto& [name, nodes] : mesh.node_groups)
+    if (nodes.size() == 1) probes.emplace_back(name, nodes.front());
+  return probes;
+}
+
+nlohmann::json summary_start(const PreparedRun& run, const std::string& solver) {
+  const Scene& sc = run.scene;
+  nlohmann::json summary;
+  summary["scene"] = sc.file;
+  summary["name"] = sc.name;
+  summary["solver"] = solver;
+  summary["strain_measure"] = springmass::to_string(sc.membrane.strain);
+  summary["wrinkling"] = springmass::to_string(sc.membrane.wrinkling);
+  summary["nodes"] = run.mesh.num_nodes();
+  summary["triangles"] = run.mesh.num_triangles();
+  summary["damping_alpha"] = sc.damping_alpha;
+  summary["complete"] = false;
+  summary["status"] = "running";
+  return summary;
+}
+
+namespace {
+
 
 // Point and cell fields of one state for the .vtu file.
 void write_state(const fs::path& file, const PreparedRun& run, const springmass::Simulation& sim,
@@ -206,25 +231,11 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     sim.set_extra_forces([cm](const double* x, const double* v, double* f) { cm->add_forces(x, v, f); });
   }
 
-  // Probes: single-node groups (e.g. the disc's "centre") get displacement columns.
-  std::vector<std::pair<std::string, int>> probes;
-  for (const auto& [name, nodes] : run.mesh.node_groups)
-    if (nodes.size() == 1) probes.emplace_back(name, nodes.front());
-
-  nlohmann::json summary;
-  summary["scene"] = sc.file;
-  summary["name"] = sc.name;
-  summary["solver"] = "springmass";
-  summary["strain_measure"] = springmass::to_string(sc.membrane.strain);
-  summary["wrinkling"] = springmass::to_string(sc.membrane.wrinkling);
-  summary["nodes"] = run.mesh.num_nodes();
-  summary["triangles"] = run.mesh.num_triangles();
+  const std::vector<std::pair<std::string, int>> probes = probe_nodes(run.mesh);
+  nlohmann::json summary = summary_start(run, "springmass");
   summary["dt"] = run.dt;
   summary["dt_stable_bound"] = run.dt_bound;
   summary["dt_lmin_over_cL"] = springmass::characteristic_time_step(run.mesh, sc.membrane.material);
-  summary["damping_alpha"] = sc.damping_alpha;
-  summary["complete"] = false;
-  summary["status"] = "running";
   write_json_atomically(dir / "summary.json", summary);
 
   std::ofstream hist(dir / "history.csv");

@@ -42,6 +42,12 @@ struct RunResult {
   std::vector<double> final_positions;  // #nodes*3 [m]: the last written state (t = time_reached)
 };
 
+// Shared by the solvers' run drivers: JSON written to "<path>.tmp" then renamed; single-node groups
+// (e.g. the disc's "centre") as probes (name, node); the summary keys every run starts with.
+void write_json_atomically(const std::string& path, const nlohmann::json& j);
+std::vector<std::pair<std::string, int>> probe_nodes(const geometry::Mesh& mesh);
+nlohmann::json summary_start(const PreparedRun& run, const std::string& solver);
+
 RunResult run_springmass(const PreparedRun& run, const std::string& dir, const RunOptions& options = {});
 
 }  // namespace inflate_app
