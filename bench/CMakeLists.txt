@@ -8,3 +8,6 @@ target_compile_definitions(bench_gas PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURC
 
 add_executable(bench_contact bench_contact.cpp)
 target_link_libraries(bench_contact PRIVATE contact geometry springmass)
+
+add_executable(bench_fem bench_fem.cpp)
+target_link_libraries(bench_fem PRIVATE fem_reference springmass geometry)

@@ -4,6 +4,7 @@
 
 #include "geometry/shapes.hpp"
 #include "springmass/simulation.hpp"
+#include "bench/bench_support.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -15,19 +16,10 @@
 
 namespace {
 
+using bench::median_seconds;
+
 using clock_type = std::chrono::steady_clock;
 
-template <class F>
-double median_seconds(F&& f, int reps) {
-  std::vector<double> t;
-  for (int r = 0; r < reps; ++r) {
-    const auto t0 = clock_type::now();
-    f();
-    t.push_back(std::chrono::duration<double>(clock_type::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
 
 springmass::MembraneModel model(springmass::StrainMeasure s, springmass::Wrinkling w) {
   springmass::MembraneModel m;
@@ -45,15 +37,10 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|\n");
   for (int n : {71, 708}) {  // 2 n^2 triangles: ~1e4 and ~1e6
     if (quick && n > 100) break;
-    const geometry::Mesh mesh = geometry::make_structured_rectangle(1.0, 1.0, n, n);
-    std::mt19937 gen(1);
-    std::uniform_real_distribution<double> u(-1, 1);
-    std::vector<geometry::Vec3> x0 = mesh.positions;
-    const double h = 1.0 / n;
-    for (auto& p : x0) p += 0.01 * h * geometry::Vec3(u(gen), u(gen), u(gen));
-    std::vector<double> x(3 * x0.size()), f(3 * x0.size());
-    for (std::size_t i = 0; i < x0.size(); ++i)
-      for (int c = 0; c < 3; ++c) x[3 * i + c] = x0[i][c];
+    const bench::PerturbedSheet sheet = bench::perturbed_sheet(n);
+    const geometry::Mesh& mesh = sheet.mesh;
+    const std::vector<geometry::Vec3>& x0 = sheet.x0;
+    std::vector<double> x = sheet.x, f(x.size());
     const int reps = n > 100 ? 15 : 200;
     struct Variant {
       const char* name;

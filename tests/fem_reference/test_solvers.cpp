@@ -6,6 +6,8 @@
 #include "fem_reference/pressure_load.hpp"
 #include "fem_reference/static_solver.hpp"
 #include "geometry/shapes.hpp"
+#include "springmass/membrane.hpp"
+#include "springmass/simulation.hpp"
 #include "tests/fem_reference/test_support.hpp"
 
 #include <boost/test/unit_test.hpp>
@@ -220,6 +222,85 @@ BOOST_AUTO_TEST_CASE(newton_and_explicit_relaxation_agree_on_a_clamped_disc) {
   BOOST_TEST_MESSAGE("explicit relaxation (" << rr.steps << " steps) vs Newton: max|dx| / max|u| = " << diff / wmax);
   // steady when the remaining change |v| 2/alpha < tol |u|: a few tol of the displacement
   BOOST_CHECK_SMALL(diff / wmax, 20 * tol);
+}
+
+BOOST_AUTO_TEST_SUITE_END()
+
+namespace {
+
+// Equilateral triangular lattice (nx x ny nodes, side s): every interior angle is pi/3, so the
+// spring-mass angle-weighted mass (corrected Eq 1) equals the FE row-sum mass A/3 per triangle.
+Mesh equilateral_sheet(int nx, int ny, double s) {
+  Mesh m;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      m.positions.emplace_back((i + 0.5 * (j % 2)) * s, j * s * std::sqrt(3.0) / 2, 0.0);
+  auto id = [&](int i, int j) { return j * nx + i; };
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      if (j % 2 == 0) {
+        m.triangles.push_back({id(i, j), id(i + 1, j), id(i, j + 1)});
+        m.triangles.push_back({id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+      } else {
+        m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      }
+    }
+  return m;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(fem_reference_explicit)
+
+// With equal masses the FE explicit solver and springmass::Simulation are the same scheme on the
+// same discrete model: equal stable bounds and equal trajectories (round-off only) for 400 steps
+// of a damped, pressurised, partly clamped sheet from a perturbed (stressed) start.
+BOOST_AUTO_TEST_CASE(same_scheme_as_springmass_on_an_equilateral_mesh) {
+  const Mesh sheet = equilateral_sheet(9, 8, 0.01);
+  const springmass::Material m = film();
+  const fem_reference::MembraneFE fe(sheet, m);
+  springmass::MembraneModel model;
+  model.material = m;
+  const std::vector<double> m_sm = springmass::lumped_masses(sheet, m.density * m.thickness);
+  for (int i = 0; i < sheet.num_nodes(); ++i) BOOST_REQUIRE_CLOSE(fe.lumped_masses()[i], m_sm[i], 1e-10);
+  const double dt_sm = springmass::stable_time_step(sheet, m);
+  BOOST_TEST_MESSAGE("stable bounds: FE " << fe.stable_time_step() << " s, spring-mass " << dt_sm << " s");
+  BOOST_CHECK_CLOSE(fe.stable_time_step(), dt_sm, 1e-8);
+
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<geometry::Vec3> x0 = sheet.positions;
+  for (auto& p : x0) p += 1e-4 * geometry::Vec3(u(rng), u(rng), u(rng));
+  std::vector<double> x0_flat(3 * x0.size());
+  for (std::size_t i = 0; i < x0.size(); ++i)
+    for (int c = 0; c < 3; ++c) x0_flat[3 * i + c] = x0[i][c];
+  const double dt = 0.9 * dt_sm, alpha = 50.0, p = 20.0;
+  springmass::Simulation sim(sheet, x0, model, dt, alpha);
+  springmass::PressureRegion region;
+  region.triangles = sheet.triangles;
+  region.gauge_pressure = p;
+  sim.add_pressure_region(region);
+  const fem_reference::PressureLoad load(sheet.triangles);
+  fem_reference::ExplicitSolver ex(fe, x0_flat, dt, alpha);
+  ex.add_pressure(&load, p);
+  for (int i = 0; i < 9; ++i)  // first row clamped
+    for (int c = 0; c < 3; ++c) {
+      sim.fix_dof(i, c);
+      ex.fix_dof(i, c);
+    }
+  for (int s = 0; s < 400; ++s) {
+    sim.step();
+    ex.step();
+  }
+  double diff = 0, moved = 0;
+  for (std::size_t i = 0; i < x0_flat.size(); ++i) {
+    diff = std::max(diff, std::abs(sim.positions()[i] - ex.positions()[i]));
+    moved = std::max(moved, std::abs(sim.positions()[i] - x0_flat[i]));
+  }
+  BOOST_TEST_MESSAGE("after 400 steps: max |x_FE - x_springmass| / max displacement = " << diff / moved);
+  BOOST_CHECK_GT(moved, 1e-5);
+  BOOST_CHECK_SMALL(diff / moved, 1e-9);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
