@@ -26,6 +26,10 @@ CaseResult zfold_tube_case(const CaseContext&);
 CaseResult curvefold_tube_case(const CaseContext&);
 CaseResult hinge_law_case(const CaseContext&);
 CaseResult cantilever_springmass_case(const CaseContext&);
+CaseResult fem_cst_equivalence_case(const CaseContext&);
+CaseResult fem_hencky_case(const CaseContext&);
+CaseResult speed_accuracy_hencky_case(const CaseContext&);
+CaseResult fem_capped_cylinder_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -52,6 +56,10 @@ const std::vector<CaseInfo>& all_cases() {
       {"curvefold_tube", "8-chamber curve-folded tube (Fig 14) deploys chamber by chamber: length, volume, no intersection", curvefold_tube_case},
       {"hinge_law", "exact wrinkling-cantilever curve Y*(T) (Eq 25-29) vs the fitted and the paper's Eq 30", hinge_law_case},
       {"cantilever_springmass", "pressurised wrinkling tube cantilever (spring-mass, tension field) vs the exact Y*(T)", cantilever_springmass_case},
+      {"fem_cst_equivalence", "FE membrane forces = spring-mass forces on the same meshes (Green, tension field, linear CST)", fem_cst_equivalence_case},
+      {"fem_hencky", "FE static and explicit vs Hencky's exact solution and vs spring-mass (convergence)", fem_hencky_case},
+      {"speed_accuracy_hencky", "error vs wall time: spring-mass explicit, FE explicit, FE static", speed_accuracy_hencky_case},
+      {"fem_capped_cylinder", "FE static (Newton) closed cylinder under pressure vs p r / t and p r / 2t", fem_capped_cylinder_case},
   };
   return cases;
 }
