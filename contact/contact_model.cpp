@@ -30,6 +30,31 @@ ContactModel::ContactModel(const geometry::Mesh& mesh, ContactParams params) : p
         throw std::invalid_argument("ContactModel: triangle " + std::to_string(t) + " refers to node " +
                                     std::to_string(v) + " of " + std::to_string(num_nodes_));
   edges_ = geometry::unique_edges(mesh);
+  {
+    // edge index of every triangle side (edges_ is sorted, i < j), triangle counts, weights
+    auto edge_id = [&](int i, int j) {
+      const std::array<int, 2> key = {std::min(i, j), std::max(i, j)};
+      return static_cast<int>(std::lower_bound(edges_.begin(), edges_.end(), key) - edges_.begin());
+    };
+    std::vector<int> edge_tris(edges_.size(), 0), node_tris(num_nodes_, 0);
+    tri_edges_.resize(triangles_.size());
+    for (std::size_t t = 0; t < triangles_.size(); ++t) {
+      const auto& tri = triangles_[t];
+      for (int m = 0; m < 3; ++m) {
+        tri_edges_[t][m] = edge_id(tri[m], tri[(m + 1) % 3]);
+        ++edge_tris[tri_edges_[t][m]];
+        ++node_tris[tri[m]];
+      }
+    }
+    edge_weight_.resize(edges_.size());
+    vertex_weight_.assign(num_nodes_, 0.0);
+    for (int v = 0; v < num_nodes_; ++v) vertex_weight_[v] = 1.0 - node_tris[v];
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      edge_weight_[e] = 1.0 - edge_tris[e];
+      vertex_weight_[edges_[e][0]] -= edge_weight_[e];
+      vertex_weight_[edges_[e][1]] -= edge_weight_[e];
+    }
+  }
   if (params_.exclude_rings > 0) {
     // adjacency, then breadth-first search to depth exclude_rings from every node
     std::vector<std::vector<int>> adj(num_nodes_);
@@ -214,106 +239,171 @@ void ContactModel::broad_phase_brute(const double* x, double r) {
   }
 }
 
+// Keeps the box candidates whose closest-point distance at x is < r and derives the node-edge
+// and node-node terms: every edge / node (not containing A) within r of node A belongs to a
+// triangle not containing A within r of A (its distance is <= theirs), so they are the sides and
+// corners of A's stored triangles with a nonzero weight, deduplicated per node.
+void ContactModel::exact_filter(const double* x, double r) {
+  std::size_t kept = 0;
+  PointTriangleProximity pt;
+  for (const PtCandidate& c : pt_candidates_)
+    if (point_triangle_proximity(x + 3 * c.node, x + 3 * c.tri[0], x + 3 * c.tri[1], x + 3 * c.tri[2], r, pt))
+      pt_candidates_[kept++] = c;
+  pt_candidates_.resize(kept);
+  kept = 0;
+  for (const EeCandidate& c : ee_candidates_)
+    if (segment_segment_distance(x + 3 * c.p[0], x + 3 * c.p[1], x + 3 * c.q[0], x + 3 * c.q[1]) < r)
+      ee_candidates_[kept++] = c;
+  ee_candidates_.resize(kept);
+  // group the stored point-triangle candidates by node (counting sort)
+  by_node_start_.assign(num_nodes_ + 1, 0);
+  for (const PtCandidate& c : pt_candidates_) ++by_node_start_[c.node + 1];
+  for (int a = 0; a < num_nodes_; ++a) by_node_start_[a + 1] += by_node_start_[a];
+  by_node_.resize(pt_candidates_.size());
+  scratch_.assign(by_node_start_.begin(), by_node_start_.end() - 1);
+  for (int i = 0; i < static_cast<int>(pt_candidates_.size()); ++i) by_node_[scratch_[pt_candidates_[i].node]++] = i;
+  const double r2 = r * r;
+  auto dist2_point_segment = [](const double* a, const double* p0, const double* p1) {
+    double d[3], q[3];
+    for (int m = 0; m < 3; ++m) d[m] = p1[m] - p0[m], q[m] = a[m] - p0[m];
+    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], qd = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
+    const double t = qd <= 0 ? 0.0 : qd >= dd ? 1.0 : qd / dd;
+    for (int m = 0; m < 3; ++m) q[m] -= t * d[m];
+    return q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+  };
+  for (int a = 0; a < num_nodes_; ++a) {
+    const int b0 = by_node_start_[a], b1 = by_node_start_[a + 1];
+    if (b0 == b1) continue;
+    const double* xa = x + 3 * a;
+    scratch_.clear();
+    for (int i = b0; i < b1; ++i)
+      for (int e : tri_edges_[pt_candidates_[by_node_[i]].triangle])
+        if (edge_weight_[e] != 0) scratch_.push_back(e);
+    std::sort(scratch_.begin(), scratch_.end());
+    scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
+    for (int e : scratch_) {
+      const int p0 = edges_[e][0], p1 = edges_[e][1];
+      if (dist2_point_segment(xa, x + 3 * p0, x + 3 * p1) < r2) pe_candidates_.push_back({a, e, {p0, p1}, edge_weight_[e]});
+    }
+    scratch_.clear();
+    for (int i = b0; i < b1; ++i)
+      for (int v : pt_candidates_[by_node_[i]].tri)
+        if (vertex_weight_[v] != 0) scratch_.push_back(v);
+    std::sort(scratch_.begin(), scratch_.end());
+    scratch_.erase(std::unique(scratch_.begin(), scratch_.end()), scratch_.end());
+    for (int v : scratch_) {
+      const double* xv = x + 3 * v;
+      const double d2 = (xa[0] - xv[0]) * (xa[0] - xv[0]) + (xa[1] - xv[1]) * (xa[1] - xv[1]) + (xa[2] - xv[2]) * (xa[2] - xv[2]);
+      if (d2 < r2) pp_candidates_.push_back({a, v, vertex_weight_[v]});
+    }
+  }
+}
+
 void ContactModel::rebuild_candidates(const double* x, double inflation) {
   pt_candidates_.clear();
   ee_candidates_.clear();
+  pe_candidates_.clear();
+  pp_candidates_.clear();
   if (params_.broad_phase == BroadPhase::brute_force)
     broad_phase_brute(x, inflation);
   else
     broad_phase_hash(x, inflation);
+  stats_.box_point_triangle_candidates = pt_candidates_.size();
+  stats_.box_edge_edge_candidates = ee_candidates_.size();
+  exact_filter(x, inflation);
   ++rebuilds_;
   stats_.broad_phase_rebuilt = true;
 }
 
-// max over nodes and axes of |x - x_rebuild| (NaN positions give NaN)
+// max over nodes of |x - x_rebuild| (Euclidean; NaN positions give NaN)
 double ContactModel::displacement_since_rebuild(const double* x) const {
   const double* x0 = x_rebuild_.data();
-  const std::size_t n = x_rebuild_.size();
-  double d = 0;
+  const std::size_t n = x_rebuild_.size() / 3;
+  double d2 = 0;
   bool finite = true;
   for (std::size_t i = 0; i < n; ++i) {
-    const double di = std::abs(x[i] - x0[i]);
-    d = di > d ? di : d;
+    const double a = x[3 * i] - x0[3 * i], b = x[3 * i + 1] - x0[3 * i + 1], c = x[3 * i + 2] - x0[3 * i + 2];
+    const double di = a * a + b * b + c * c;
+    d2 = di > d2 ? di : d2;
     finite &= di == di;
   }
-  return finite ? d : std::numeric_limits<double>::quiet_NaN();
+  return finite ? std::sqrt(d2) : std::numeric_limits<double>::quiet_NaN();
 }
 
-// Narrow phase over the candidate list. Filter (skin > 0): a stored candidate is first tested
-// with the broad-phase box criterion at the current positions and the inflation h* (the same
-// floating-point expressions as compute_boxes/overlap), so that exactly the candidates of a
-// rebuild at x reach the proximity kernels; the box test is also the cheap early-out.
-template <bool Filter>
+// Narrow phase over the stored terms: every term whose closest-point distance at x is < h*
+// (contact/README.md §1). Term j acts with weight c_j (point-triangle 1, node-edge c_e, node-node
+// c_v, edge-edge its mollifier M(x)): energy c_j U(d_j), force c_j alpha_i (F n + f_T) on node
+// i, plus -U(d_j) dM/dx_i for edge-edge.
 void ContactModel::narrow_phase(const double* x, const double* v, double* f) {
   const double h = params_.thickness, k = params_.stiffness, zeta = params_.damping_ratio;
-  const double mu = params_.friction, v_eps = params_.friction_velocity, tol = params_.inside_tolerance;
+  const double mu = params_.friction, v_eps = params_.friction_velocity;
   PairInput in;
   PairForce out;
   int nodes[4];
-  auto apply = [&](double distance) {
+  auto apply = [&](int count, double distance, double weight, const double (*grad_weight)[3]) {
     for (int i = 0; i < 4; ++i) {
       in.v[i] = v != nullptr ? v + 3 * nodes[i] : nullptr;
       in.inv_mass[i] = inv_mass_.empty() ? 0.0 : inv_mass_[nodes[i]];
     }
     in.overlap = h - distance;
     pair_force(in, k, zeta, mu, v_eps, out);
-    for (int i = 0; i < 4; ++i)
-      for (int m = 0; m < 3; ++m) f[3 * nodes[i] + m] += out.force[i][m];
-    stats_.penalty_energy += out.energy;
-    stats_.dissipated_power += out.dissipated_power;
-    stats_.friction_power += out.friction_power;
-    stats_.max_penetration = std::max(stats_.max_penetration, in.overlap / h);
-    stats_.max_normal_force = std::max(stats_.max_normal_force, out.normal_force);
+    for (int i = 0; i < count; ++i)
+      for (int m = 0; m < 3; ++m) f[3 * nodes[i] + m] += weight * out.force[i][m];
+    if (grad_weight != nullptr)
+      for (int i = 0; i < 4; ++i)
+        for (int m = 0; m < 3; ++m) f[3 * nodes[i] + m] -= out.energy * grad_weight[i][m];
+    stats_.penalty_energy += weight * out.energy;
+    stats_.dissipated_power += weight * out.dissipated_power;
+    stats_.friction_power += weight * out.friction_power;
+    if (weight > 0) {
+      stats_.max_penetration = std::max(stats_.max_penetration, in.overlap / h);
+      stats_.max_normal_force = std::max(stats_.max_normal_force, weight * out.normal_force);
+    }
   };
 
-  std::size_t n_pt = 0, n_ee = 0;
   PointTriangleProximity pt;
   for (const PtCandidate& c : pt_candidates_) {
-    const double* a = x + 3 * c.node;
-    const double* xi = x + 3 * c.tri[0];
-    const double* xj = x + 3 * c.tri[1];
-    const double* xk = x + 3 * c.tri[2];
-    if (Filter) {
-      bool in_box = true;
-      for (int m = 0; m < 3; ++m)
-        in_box &= (a[m] >= std::min(xi[m], std::min(xj[m], xk[m])) - h) &
-                  (a[m] <= std::max(xi[m], std::max(xj[m], xk[m])) + h);
-      if (!in_box) continue;
-    }
-    ++n_pt;
-    if (!point_triangle_proximity(a, xi, xj, xk, h, tol, pt)) continue;
+    if (!point_triangle_proximity(x + 3 * c.node, x + 3 * c.tri[0], x + 3 * c.tri[1], x + 3 * c.tri[2], h, pt)) continue;
     nodes[0] = c.node, nodes[1] = c.tri[0], nodes[2] = c.tri[1], nodes[3] = c.tri[2];
     in.alpha[0] = 1, in.alpha[1] = -pt.w[0], in.alpha[2] = -pt.w[1], in.alpha[3] = -pt.w[2];
     for (int m = 0; m < 3; ++m) in.normal[m] = pt.normal[m];
-    apply(pt.distance);
+    apply(4, pt.distance, 1.0, nullptr);
     ++stats_.point_triangle_pairs;
-    active_.push_back({PairKind::point_triangle, c.node, c.triangle, pt.distance, out.normal_force});
+    active_.push_back({PairKind::point_triangle, c.node, c.triangle, pt.distance, out.normal_force, 1.0});
+  }
+  PointEdgeProximity pe;
+  for (const PeCandidate& c : pe_candidates_) {
+    if (!point_edge_proximity(x + 3 * c.node, x + 3 * c.p[0], x + 3 * c.p[1], h, pe)) continue;
+    nodes[0] = c.node, nodes[1] = c.p[0], nodes[2] = c.p[1], nodes[3] = c.node;
+    in.alpha[0] = 1, in.alpha[1] = -pe.w[0], in.alpha[2] = -pe.w[1], in.alpha[3] = 0;
+    for (int m = 0; m < 3; ++m) in.normal[m] = pe.normal[m];
+    apply(3, pe.distance, c.weight, nullptr);
+    ++stats_.point_edge_pairs;
+    active_.push_back({PairKind::point_edge, c.node, c.edge, pe.distance, out.normal_force, c.weight});
+  }
+  for (const PpCandidate& c : pp_candidates_) {
+    if (!point_point_proximity(x + 3 * c.node, x + 3 * c.vertex, h, pe)) continue;
+    nodes[0] = c.node, nodes[1] = c.vertex, nodes[2] = c.node, nodes[3] = c.node;
+    in.alpha[0] = 1, in.alpha[1] = -1, in.alpha[2] = 0, in.alpha[3] = 0;
+    for (int m = 0; m < 3; ++m) in.normal[m] = pe.normal[m];
+    apply(2, pe.distance, c.weight, nullptr);
+    ++stats_.point_point_pairs;
+    active_.push_back({PairKind::point_point, c.node, c.vertex, pe.distance, out.normal_force, c.weight});
   }
   EdgeEdgeProximity ee;
   for (const EeCandidate& c : ee_candidates_) {
-    const double* p0 = x + 3 * c.p[0];
-    const double* p1 = x + 3 * c.p[1];
-    const double* q0 = x + 3 * c.q[0];
-    const double* q1 = x + 3 * c.q[1];
-    if (Filter) {
-      // overlap(box(second), box(first) inflated by h)
-      bool in_box = true;
-      for (int m = 0; m < 3; ++m)
-        in_box &= (std::min(q0[m], q1[m]) <= std::max(p0[m], p1[m]) + h) &
-                  (std::min(p0[m], p1[m]) - h <= std::max(q0[m], q1[m]));
-      if (!in_box) continue;
-    }
-    ++n_ee;
-    if (!edge_edge_proximity(p0, p1, q0, q1, h, ee)) continue;
+    if (!edge_edge_proximity(x + 3 * c.p[0], x + 3 * c.p[1], x + 3 * c.q[0], x + 3 * c.q[1], h, ee)) continue;
     nodes[0] = c.p[0], nodes[1] = c.p[1], nodes[2] = c.q[0], nodes[3] = c.q[1];
     in.alpha[0] = 1 - ee.s, in.alpha[1] = ee.s, in.alpha[2] = -(1 - ee.t), in.alpha[3] = -ee.t;
     for (int m = 0; m < 3; ++m) in.normal[m] = ee.normal[m];
-    apply(ee.distance);
+    apply(4, ee.distance, ee.mollifier, ee.grad_mollifier);
     ++stats_.edge_edge_pairs;
-    active_.push_back({PairKind::edge_edge, c.first, c.second, ee.distance, out.normal_force});
+    active_.push_back({PairKind::edge_edge, c.first, c.second, ee.distance, out.normal_force, ee.mollifier});
   }
-  stats_.point_triangle_candidates = n_pt;
-  stats_.edge_edge_candidates = n_ee;
+  stats_.point_triangle_candidates = pt_candidates_.size();
+  stats_.edge_edge_candidates = ee_candidates_.size();
+  stats_.point_edge_candidates = pe_candidates_.size();
+  stats_.point_point_candidates = pp_candidates_.size();
 }
 
 void ContactModel::add_forces(const double* x, const double* v, double* f) {
@@ -326,26 +416,23 @@ void ContactModel::add_forces(const double* x, const double* v, double* f) {
   stats_ = zero;
   active_.clear();
   const auto t0 = clock_type::now();
-  bool filter = false;
   if (s == 0) {
     // rebuild every call with boxes inflated by h*: the list is exactly the candidate set
     rebuild_candidates(x, h);
     candidates_valid_ = false;
   } else {
-    // Verlet list. Exactness (no candidate of a rebuild at x is missing from the stored list):
-    // let X be the positions of the last rebuild and D = max_{i,m} |x_im - X_im| <= s/2 (else
-    // we rebuild now). Every box bound (a min or max of node coordinates) moves by at most D
-    // per axis, every node by at most D. Point-triangle: x_a,m >= min_j x_jm - h* for all m
-    // implies X_a,m >= x_a,m - D >= min_j x_jm - h* - D >= min_j X_jm - h* - 2D
-    // >= min_j X_jm - (h* + s), and likewise for the upper bound, so x_a inside t's box
-    // inflated by h* at x implies X_a inside t's box inflated by h* + s at X. Edge-edge: per
-    // axis, min(x_g) <= max(x_e) + h* implies min(X_g) - D <= max(X_e) + D + h*, i.e.
-    // min(X_g) <= max(X_e) + h* + 2D <= max(X_e) + h* + s (the other bound alike). Exclusion
-    // (rings) is static. So C_h*(x) is a subset of the stored C_{h*+s}(X); the narrow phase
-    // re-applies the h* box test at x (Filter), hence the pairs reaching the kernels are exactly
-    // C_h*(x), in another order. The rebuild inflates by h* + s + slack, slack = 16 eps
-    // (max|X| + h* + s), which covers the rounding of the box bounds and of |x - X| (a few
-    // ulps of the coordinates each). NaN positions force a rebuild (which throws).
+    // Verlet list. Exactness (no active term at x is missing from the stored list): let X be
+    // the positions of the last rebuild and D = max_i |x_i - X_i| <= s/2 (Euclidean; else we
+    // rebuild now). Every closest-point distance used here (point-triangle, point-edge,
+    // point-point, segment-segment) is the minimum over fixed barycentric combinations of the
+    // nodes, each of which moves by at most D, so it changes by at most 2D <= s. A term active
+    // at x (distance < h*) therefore had distance < h* + s at X and was stored (the rebuild
+    // keeps exactly the non-excluded terms with distance < h* + s + slack at X; its box broad
+    // phase is inflated by the same amount). Edge-edge terms are active only where their
+    // closest points are interior to both edges, i.e. at the segment-segment distance. The
+    // narrow phase evaluates every stored term at x, so the active terms are exactly those of a
+    // rebuild at x, in another order. slack = 16 eps (max|X| + h* + s) covers the rounding of the
+    // distances and of |x - X|. NaN positions force a rebuild (which throws).
     stats_.cell_size = cell_size;  // of the last rebuild
     stats_.used_hash_fallback = fallback;
     bool rebuild = !candidates_valid_ || x_rebuild_.size() != static_cast<std::size_t>(3 * num_nodes_);
@@ -361,16 +448,12 @@ void ContactModel::add_forces(const double* x, const double* v, double* f) {
       x_rebuild_.assign(x, x + 3 * num_nodes_);
       candidates_valid_ = true;
     }
-    filter = true;
   }
   stats_.stored_point_triangle_candidates = pt_candidates_.size();
   stats_.stored_edge_edge_candidates = ee_candidates_.size();
   const auto t1 = clock_type::now();
   stats_.broad_phase_seconds = std::chrono::duration<double>(t1 - t0).count();
-  if (filter)
-    narrow_phase<true>(x, v, f);
-  else
-    narrow_phase<false>(x, v, f);
+  narrow_phase(x, v, f);
   stats_.narrow_phase_seconds = seconds_since(t1);
 }
 

@@ -30,43 +30,52 @@
 
 namespace contact {
 
-enum class PairKind { point_triangle, edge_edge };
+// Terms of the contact energy (contact/README.md §1): node-triangle, edge-edge, and the
+// inclusion-exclusion corrections node-edge and node-node (weights c_e, c_v of the mesh).
+enum class PairKind { point_triangle, edge_edge, point_edge, point_point };
 
 // One active pair of the last add_forces() call.
 struct ActivePair {
   PairKind kind;
-  int first;      // point_triangle: node A; edge_edge: the smaller edge index
-  int second;     // point_triangle: triangle index; edge_edge: the larger edge index
-  double distance;      // |d| [m], < h*
-  double normal_force;  // F >= 0 [N] (damping included)
+  int first;      // node A (edge_edge: the smaller edge index)
+  int second;     // triangle / edge / node index (edge_edge: the larger edge index)
+  double distance;      // closest-point distance [m], < h*
+  double normal_force;  // F >= 0 [N] of the unit term (damping included); the term acts with weight
+  double weight;        // 1 (point_triangle), c_e or c_v (integers, may be < 0), M in (0, 1] (edge_edge)
 };
 
 // Figures of the last add_forces() call.
 struct ContactStats {
-  int point_triangle_pairs = 0;  // active pairs
+  int point_triangle_pairs = 0;  // active terms (distance < h*)
   int edge_edge_pairs = 0;
+  int point_edge_pairs = 0;      // inclusion-exclusion corrections (weight c_e != 0)
+  int point_point_pairs = 0;     // (weight c_v != 0)
   double penalty_energy = 0;    // sum 0.5 k_p delta^2 over active pairs [J]
   double dissipated_power = 0;  // damping + friction power removed [W], >= 0
   double friction_power = 0;    // the friction part of dissipated_power [W]
   double max_penetration = 0;   // max (h* - |d|) / h* over active pairs [-] (0 if none)
   double max_normal_force = 0;  // largest F of a pair [N]
-  // Broad-phase candidates = pairs sent to the narrow phase (boxes overlap, no shared node /
-  // outside the excluded rings).
+  // Candidates = terms sent to the narrow phase: the stored list (closest-point distance
+  // < h* + skin at the last rebuild, not excluded).
   std::size_t point_triangle_candidates = 0;
   std::size_t edge_edge_candidates = 0;
+  std::size_t point_edge_candidates = 0;
+  std::size_t point_point_candidates = 0;
   double cell_size = 0;             // hash cell edge [m] of the last rebuild (0 for brute force)
   double broad_phase_seconds = 0;   // displacement check, boxes, hash build and queries [s]
   double narrow_phase_seconds = 0;  // box filter of stored candidates, proximity tests, forces [s]
   // Verlet list (skin > 0; with skin = 0 every call rebuilds and the stored list is the
   // candidate list above).
   bool broad_phase_rebuilt = false;  // this call rebuilt the candidate list
-  double max_displacement = 0;       // max over nodes and axes of |x - x_rebuild| [m] (before a rebuild)
-  std::size_t stored_point_triangle_candidates = 0;  // pairs in the stored list (boxes + skin)
+  double max_displacement = 0;       // max over nodes of |x - x_rebuild| (Euclidean) [m] (before a rebuild)
+  std::size_t stored_point_triangle_candidates = 0;  // terms in the stored list
   std::size_t stored_edge_edge_candidates = 0;
+  std::size_t box_point_triangle_candidates = 0;  // of the last rebuild: box tests passed (before
+  std::size_t box_edge_edge_candidates = 0;       // the exact distance filter)
   // the last rebuild indexed the nodes in the spatial hash (bounding box too sparse for the
   // dense grid) instead of the uniform grid
   bool used_hash_fallback = false;
-  int active_pairs() const { return point_triangle_pairs + edge_edge_pairs; }
+  int active_pairs() const { return point_triangle_pairs + edge_edge_pairs + point_edge_pairs + point_point_pairs; }
 };
 
 class ContactModel {
@@ -107,8 +116,17 @@ class ContactModel {
     int first, second;  // edge indices, first < second
     int p[2], q[2];     // their nodes
   };
-  template <bool Filter>
+  struct PeCandidate {
+    int node, edge;
+    int p[2];
+    double weight;  // c_e
+  };
+  struct PpCandidate {
+    int node, vertex;
+    double weight;  // c_v
+  };
   void narrow_phase(const double* x, const double* v, double* f);
+  void exact_filter(const double* x, double r);
   void rebuild_candidates(const double* x, double inflation);
   void broad_phase_hash(const double* x, double inflation);
   void broad_phase_brute(const double* x, double inflation);
@@ -125,6 +143,10 @@ class ContactModel {
   std::vector<double> inv_mass_;  // #nodes, empty until set_masses
   // ring neighbourhoods (CSR, sorted, self included) for exclude_rings > 0
   std::vector<int> ring_start_, ring_nodes_;
+  // inclusion-exclusion weights (contact/README.md §1): c_e = 1 - #triangles of edge e,
+  // c_v = 1 - #triangles of v - sum_{e at v} c_e; the three edges of each triangle
+  std::vector<double> edge_weight_, vertex_weight_;
+  std::vector<std::array<int, 3>> tri_edges_;
 
   // per-call buffers (capacity reused)
   std::vector<Box> tri_boxes_, edge_boxes_;
@@ -134,6 +156,10 @@ class ContactModel {
   SpatialHash node_hash_, edge_hash_;  // fallback for sparse configurations
   std::vector<PtCandidate> pt_candidates_;
   std::vector<EeCandidate> ee_candidates_;
+  std::vector<PeCandidate> pe_candidates_;
+  std::vector<PpCandidate> pp_candidates_;
+  std::vector<int> by_node_start_, by_node_;  // rebuild scratch: stored PT candidates grouped by node
+  std::vector<int> scratch_;
   // Verlet list state (skin > 0)
   std::vector<double> x_rebuild_;  // positions at the last rebuild
   bool candidates_valid_ = false;

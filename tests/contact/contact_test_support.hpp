@@ -74,4 +74,23 @@ inline std::vector<double> crumpled_positions(const Mesh& sheet, double l, doubl
   return flat(p);
 }
 
+// Edge P (-1,0,0)-(1,0,0) (nodes 0-1) and edge R (cx,-1,d)-(cx,1,d) (nodes 3-4), crossing at
+// s = (1 + cx)/2, t = 0.5; each edge in a triangle whose third corner (nodes 2, 5) is 5 m away
+// along its own plane.
+inline Mesh crossing_edges(double cx, double d) {
+  Mesh m;
+  m.positions = {Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, -5), Vec3(cx, -1, d), Vec3(cx, 1, d), Vec3(cx, 0, 5)};
+  m.triangles = {{0, 1, 2}, {3, 4, 5}};
+  return m;
+}
+
+// Contact parameters without damping: h* [m], k_p [N/m].
+inline contact::ContactParams elastic(double h, double k) {
+  contact::ContactParams p;
+  p.thickness = h;
+  p.stiffness = k;
+  p.damping_ratio = 0;
+  return p;
+}
+
 }  // namespace contact_test

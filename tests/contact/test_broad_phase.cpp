@@ -82,8 +82,9 @@ BOOST_AUTO_TEST_CASE(hash_finds_the_same_pairs_as_brute_force) {
           BOOST_TEST(hs.stats().stored_point_triangle_candidates == bs.stats().stored_point_triangle_candidates);
           BOOST_TEST(hs.stats().stored_edge_edge_candidates == bs.stats().stored_edge_edge_candidates);
           BOOST_TEST(hs.stats().stored_edge_edge_candidates > brute.stats().edge_edge_candidates);
-          BOOST_TEST(hs.stats().point_triangle_candidates == brute.stats().point_triangle_candidates);
-          BOOST_TEST(hs.stats().edge_edge_candidates == brute.stats().edge_edge_candidates);
+          BOOST_TEST(hs.stats().stored_point_triangle_candidates > brute.stats().point_triangle_candidates);
+          BOOST_TEST(hs.stats().point_edge_candidates == bs.stats().point_edge_candidates);
+          BOOST_TEST(hs.stats().point_point_candidates == bs.stats().point_point_candidates);
           BOOST_TEST((sorted_pairs(hs) == ref));
         }
         ContactModel hash(sheet, p);

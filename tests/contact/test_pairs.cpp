@@ -12,6 +12,7 @@
 
 using contact::ContactModel;
 using contact::ContactParams;
+using contact_test::elastic;
 using geometry::Mesh;
 using geometry::Vec3;
 
@@ -23,14 +24,6 @@ Mesh triangle_and_node(const Vec3& p) {
   m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), p};
   m.triangles = {{0, 1, 2}};
   return m;
-}
-
-ContactParams elastic(double h, double k) {
-  ContactParams p;
-  p.thickness = h;
-  p.stiffness = k;
-  p.damping_ratio = 0;
-  return p;
 }
 
 std::vector<double> forces(ContactModel& model, const Mesh& m, const double* v = nullptr) {
@@ -67,28 +60,37 @@ BOOST_AUTO_TEST_CASE(point_above_triangle_interior_gets_k_times_overlap) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(projection_outside_or_far_gives_no_point_triangle_force) {
+BOOST_AUTO_TEST_CASE(closest_point_distance_includes_edges_and_corners) {
+  // Single triangle: its edges and corners have weight c_e = c_v = 0 (boundary), so the one
+  // point-triangle term with the closest-point distance (interior, edge or corner) is the energy.
   const double h = 0.1, k = 1e3;
-  ContactParams p = elastic(h, k);  // inside_tolerance 1e-3 (barycentric)
   struct Case {
     Vec3 pos;
     int pairs;
-  } cases[] = {{Vec3(0.8, 0.8, 0.02), 0},      // u + v = 1.6 > 1
-               {Vec3(-0.01, 0.3, 0.02), 0},    // w_J = -0.01 < -tolerance
-               {Vec3(0.3, -0.002, 0.02), 0},   // w_K = -0.002 < -tolerance
-               {Vec3(-0.0005, 0.3, 0.02), 1},  // w_J = -0.0005: inside within the tolerance
-               {Vec3(0.2, 0.3, 0.1000001), 0}, // |d| > h*
-               {Vec3(0.2, 0.3, 0.0999), 1}};
+    double distance;
+  } cases[] = {{Vec3(0.8, 0.8, 0.02), 0, 0},                                  // 0.42 beyond the hypotenuse
+               {Vec3(-0.01, 0.3, 0.02), 1, std::hypot(0.01, 0.02)},           // beside edge x = 0
+               {Vec3(0.3, -0.002, 0.02), 1, std::hypot(0.002, 0.02)},         // beside edge y = 0
+               {Vec3(-0.03, -0.04, 0.0), 1, 0.05},                            // beside corner 0, in plane
+               {Vec3(0.55, 0.55, 0.06), 1, std::hypot(0.1 / std::sqrt(2.0), 0.06)},  // beside the hypotenuse
+               {Vec3(0.2, 0.3, 0.1000001), 0, 0},                             // |d| > h*
+               {Vec3(0.2, 0.3, 0.0999), 1, 0.0999}};
   for (const Case& c : cases) {
     const Mesh m = triangle_and_node(c.pos);
-    ContactModel model(m, p);
+    ContactModel model(m, elastic(h, k));
     const std::vector<double> f = forces(model, m);
     BOOST_TEST_CONTEXT("node at " << c.pos.transpose()) {
       BOOST_TEST(model.stats().point_triangle_pairs == c.pairs);
+      BOOST_TEST(model.stats().active_pairs() == c.pairs);
       double fmax = 0;
       for (double v : f) fmax = std::max(fmax, std::abs(v));
-      if (c.pairs == 0) BOOST_TEST(fmax == 0.0);
-      else BOOST_TEST(fmax > 0.0);
+      if (c.pairs == 0) {
+        BOOST_TEST(fmax == 0.0);
+      } else {
+        BOOST_TEST(model.active_pairs().at(0).distance == c.distance, boost::test_tools::tolerance(1e-12));
+        const Vec3 fa(f[9], f[10], f[11]);
+        BOOST_TEST(fa.norm() == k * (h - c.distance), boost::test_tools::tolerance(1e-12));
+      }
     }
   }
 }
@@ -101,7 +103,7 @@ BOOST_AUTO_TEST_CASE(pairs_sharing_a_node_never_interact) {
     const Mesh m = triangle_and_node(Vec3(5, 5, 5));
     const std::vector<double> x = contact_test::flat(m.positions);
     contact::PointTriangleProximity pt;
-    BOOST_TEST(contact::point_triangle_proximity(&x[0], &x[0], &x[3], &x[6], h, 1e-3, pt));
+    BOOST_TEST(contact::point_triangle_proximity(&x[0], &x[0], &x[3], &x[6], h, pt));
     ContactModel model(m, elastic(h, 1e3));
     const std::vector<double> f = forces(model, m);
     BOOST_TEST(model.stats().active_pairs() == 0);
@@ -139,9 +141,7 @@ BOOST_AUTO_TEST_CASE(crossing_edges_get_equal_and_opposite_forces) {
   // Edge P: (-1,0,0)-(1,0,0); edge R: (0.2,-1,d)-(0.2,1,d), crossing at s = 0.6, t = 0.5.
   // Each edge belongs to a triangle whose third corner is far (5 m) away along its own plane.
   const double h = 0.1, k = 4e3, d = 0.03;
-  Mesh m;
-  m.positions = {Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0, -5), Vec3(0.2, -1, d), Vec3(0.2, 1, d), Vec3(0.2, 0, 5)};
-  m.triangles = {{0, 1, 2}, {3, 4, 5}};
+  const Mesh m = contact_test::crossing_edges(0.2, d);
   ContactModel model(m, elastic(h, k));
   const std::vector<double> f = forces(model, m);
   const double F = k * (h - d);

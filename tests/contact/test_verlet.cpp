@@ -90,10 +90,12 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
           }
           if (s == 60) BOOST_TEST(ss.broad_phase_rebuilt);
           BOOST_TEST(se.broad_phase_rebuilt);
-          BOOST_TEST(ss.point_triangle_candidates == se.point_triangle_candidates);
-          BOOST_TEST(ss.edge_edge_candidates == se.edge_edge_candidates);
-          BOOST_TEST(ss.stored_point_triangle_candidates >= ss.point_triangle_candidates);
-          BOOST_TEST(ss.stored_edge_edge_candidates >= ss.edge_edge_candidates);
+          // the skin list holds every term within h* + skin of the last rebuild, the every-call
+          // list the terms within h* now: a superset
+          BOOST_TEST(ss.stored_point_triangle_candidates >= se.stored_point_triangle_candidates);
+          BOOST_TEST(ss.stored_edge_edge_candidates >= se.stored_edge_edge_candidates);
+          BOOST_TEST(ss.point_edge_candidates >= se.point_edge_candidates);
+          BOOST_TEST(ss.point_point_candidates >= se.point_point_candidates);
           BOOST_TEST(se.stored_point_triangle_candidates == se.point_triangle_candidates);
           BOOST_TEST((sorted_pairs(skin) == sorted_pairs(every)));
           const double fmax = std::max(max_abs(fe), 1e-300);
@@ -115,8 +117,8 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
         std::printf("[contact] skin 0.5 h*, crumpled sheet moving %d calls: %d rebuilds, %d active pairs per call, "
                     "stored candidates %zu pt + %zu ee vs %zu + %zu within h*\n",
                     steps, rebuilt_calls, compared_pairs / steps, skin.stats().stored_point_triangle_candidates,
-                    skin.stats().stored_edge_edge_candidates, skin.stats().point_triangle_candidates,
-                    skin.stats().edge_edge_candidates);
+                    skin.stats().stored_edge_edge_candidates, every.stats().point_triangle_candidates,
+                    every.stats().edge_edge_candidates);
     }
   }
 }
