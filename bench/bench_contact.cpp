@@ -1,5 +1,6 @@
 // Cost of the self-contact model (contact::ContactModel::add_forces) per step vs triangle count
-// on a stack of parallel structured sheets (4 layers, cell l, h* = 0.5 l): "touching" at layer
+// on a stack of parallel structured sheets (4 layers, cell l, h* = HL l, default 0.5; the tube
+// scenes and contact_sheet_drop have h* ~ 0.05 l: --hl 0.05): "touching" at layer
 // spacing 0.8 h* (every node in contact) and "apart" at 3 h* (broad phase only). Reports the
 // median time per call, the broad/narrow split, the growth exponent (least-squares slope of
 // log time vs log triangles) and the ratio to the membrane internal-force evaluation
@@ -11,6 +12,7 @@
 // calls per rebuild and the ratio to the internal force.
 // One thread. Not a test: timings never pass or fail.
 // Usage: bench_contact [--quick] [--cell CELL_FACTOR (default 1)] [--skin SKIN (units of h*, default 0.5)]
+//                      [--hl HL (h* / cell, default 0.5)] [--crease ANGLE_DEG (ContactParams::crease_angle)]
 
 #include "contact/contact_model.hpp"
 #include "geometry/shapes.hpp"
@@ -23,11 +25,21 @@
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <time.h>
 #include <vector>
 
 namespace {
 
-using clock_type = std::chrono::steady_clock;
+// Thread CPU time (the machine is shared: wall time counts the other sessions' load)
+struct clock_type {
+  using duration = std::chrono::nanoseconds;
+  using time_point = std::chrono::time_point<clock_type, duration>;
+  static time_point now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return time_point(duration(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec));
+  }
+};
 
 template <class F>
 double median_seconds(F&& f, int reps) {
@@ -71,11 +83,13 @@ double slope(const std::vector<double>& n, const std::vector<double>& t) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  double cell_factor = 1.0, skin_factor = 0.5;
+  double cell_factor = 1.0, skin_factor = 0.5, h_over_l = 0.5, crease_deg = -1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
     if (std::strcmp(argv[i], "--cell") == 0 && i + 1 < argc) cell_factor = std::atof(argv[++i]);
     if (std::strcmp(argv[i], "--skin") == 0 && i + 1 < argc) skin_factor = std::atof(argv[++i]);
+    if (std::strcmp(argv[i], "--hl") == 0 && i + 1 < argc) h_over_l = std::atof(argv[++i]);
+    if (std::strcmp(argv[i], "--crease") == 0 && i + 1 < argc) crease_deg = std::atof(argv[++i]);
   }
   const int layers = 4;
   const std::vector<int> targets = quick ? std::vector<int>{1000, 10000}
@@ -83,7 +97,7 @@ int main(int argc, char** argv) {
   springmass::MembraneModel mm;
   mm.material = {1.08e8, 0.3, 910, 104e-6};
   for (const double spacing_factor : {0.8, 3.0}) {
-    std::printf("\nlayer spacing %.1f h* (%s)\n", spacing_factor, spacing_factor < 1 ? "touching" : "apart");
+    std::printf("\nh* = %.3g l, layer spacing %.1f h* (%s)\n", h_over_l, spacing_factor, spacing_factor < 1 ? "touching" : "apart");
     std::printf("| triangles | active pt | active ee | candidates / tri | contact [ms] | broad [ms] | narrow [ms] "
                 "| ns / tri | internal force [ms] | contact / internal | skin: stored / tri | walk [ms] | calls / rebuild "
                 "| drift [ms] | calls / rebuild | skin rebuild [ms] | walk / internal | drift / internal |\n");
@@ -91,7 +105,7 @@ int main(int argc, char** argv) {
     std::vector<double> ns, ts, ratios, ts_walk, ratios_skin;
     for (int target : targets) {
       const int n = std::max(2, static_cast<int>(std::lround(std::sqrt(target / (2.0 * layers)))));
-      const double l = 1.0 / n, h = 0.5 * l;
+      const double l = 1.0 / n, h = h_over_l * l;
       const geometry::Mesh ref = stack(n, layers, spacing_factor * h);
       std::mt19937 gen(1);
       std::uniform_real_distribution<double> u(-1, 1);
@@ -107,6 +121,7 @@ int main(int argc, char** argv) {
       p.stiffness = contact::default_stiffness(ref, mm.material.youngs_modulus, mm.material.thickness);
       p.damping_ratio = 0.5;
       p.cell_factor = cell_factor;
+      if (crease_deg >= 0) p.crease_angle = crease_deg * M_PI / 180;
       contact::ContactModel model(ref, p);
       model.set_masses(springmass::lumped_masses(ref, mm.material.density * mm.material.thickness));
       const double target_seconds = quick ? 0.1 : 0.4;
@@ -166,8 +181,9 @@ int main(int argc, char** argv) {
           }
           const auto t0 = clock_type::now();
           sk.add_forces(y.data(), v.data(), f.data());
-          total += std::chrono::duration<double>(clock_type::now() - t0).count();
-          if (sk.stats().broad_phase_rebuilt) rebuild_total += sk.stats().broad_phase_seconds;
+          const double dt_call = std::chrono::duration<double>(clock_type::now() - t0).count();
+          total += dt_call;
+          if (sk.stats().broad_phase_rebuilt) rebuild_total += dt_call;  // the whole call (CPU time)
         }
         skin_ms[motion] = 1e3 * total / calls;
         const long rebuilds = sk.broad_phase_rebuilds() - r0;

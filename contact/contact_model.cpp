@@ -37,14 +37,26 @@ ContactModel::ContactModel(const geometry::Mesh& mesh, ContactParams params) : p
       return static_cast<int>(std::lower_bound(edges_.begin(), edges_.end(), key) - edges_.begin());
     };
     std::vector<int> edge_tris(edges_.size(), 0), node_tris(num_nodes_, 0);
+    std::vector<std::array<int, 2>> direction(edges_.size(), {0, 0});  // +1: traversed i -> j
     tri_edges_.resize(triangles_.size());
+    edge_tris_.assign(edges_.size(), {-1, -1});
     for (std::size_t t = 0; t < triangles_.size(); ++t) {
       const auto& tri = triangles_[t];
       for (int m = 0; m < 3; ++m) {
-        tri_edges_[t][m] = edge_id(tri[m], tri[(m + 1) % 3]);
-        ++edge_tris[tri_edges_[t][m]];
+        const int e = edge_id(tri[m], tri[(m + 1) % 3]);
+        tri_edges_[t][m] = e;
+        if (edge_tris[e] < 2) {
+          edge_tris_[e][edge_tris[e]] = static_cast<int>(t);
+          direction[e][edge_tris[e]] = tri[m] < tri[(m + 1) % 3] ? 1 : -1;
+        }
+        ++edge_tris[e];
         ++node_tris[tri[m]];
       }
+    }
+    edge_sign_.resize(edges_.size());
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      if (edge_tris[e] != 2) edge_tris_[e] = {-1, -1};  // boundary or non-manifold: always a crease
+      edge_sign_[e] = -static_cast<double>(direction[e][0] * direction[e][1]);
     }
     edge_weight_.resize(edges_.size());
     vertex_weight_.assign(num_nodes_, 0.0);
@@ -330,6 +342,43 @@ double ContactModel::displacement_since_rebuild(const double* x) const {
   return finite ? std::sqrt(d2) : std::numeric_limits<double>::quiet_NaN();
 }
 
+// omega_e = smoothstep((cos(theta_c/2) - c) / (cos(theta_c/2) - cos theta_c)), c = sgn n1.n2 the
+// cosine of the dihedral angle (ContactParams::crease_angle; omega = 0 below theta_c/2, 1 above
+// theta_c), n1, n2 the unit normals of the edge's two triangles (tri_normal_ of this call),
+// sgn = edge_sign_. d(n1.n2)/dN1 = (n2 - (n1.n2) n1)/|N1| with N1 = (b - a) x (c - a) of
+// triangle (a, b, c), and d(g.N)/da = g x (c - b), d/db = (c - a) x g, d/dc = g x (b - a).
+double ContactModel::crease_weight(const double* x, int e, double (*grad)[3]) const {
+  const auto& ft = edge_tris_[e];
+  if (grad != nullptr)
+    for (int r = 0; r < 6; ++r) grad[r][0] = grad[r][1] = grad[r][2] = 0;
+  if (params_.crease_angle <= 0 || ft[1] < 0) return 1.0;
+  const double* n1 = &tri_normal_[3 * ft[0]];
+  const double* n2 = &tri_normal_[3 * ft[1]];
+  const double c12 = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+  double ds;
+  const double w = kernels_detail::smoothstep((crease_cos_lo_ - edge_sign_[e] * c12) * crease_inv_width_, ds);
+  if (grad == nullptr || ds == 0) return w;
+  const double dw_dc = -ds * crease_inv_width_ * edge_sign_[e];  // d omega / d(n1.n2)
+  for (int side = 0; side < 2; ++side) {
+    const int t = ft[side];
+    const double* na = side == 0 ? n1 : n2;
+    const double* nb = side == 0 ? n2 : n1;
+    double g[3];
+    for (int m = 0; m < 3; ++m) g[m] = dw_dc * (nb[m] - c12 * na[m]) * tri_inv_area2_[t];
+    const double* a = x + 3 * triangles_[t][0];
+    const double* b = x + 3 * triangles_[t][1];
+    const double* c = x + 3 * triangles_[t][2];
+    double cb[3], ca[3], ba[3];
+    kernels_detail::sub(c, b, cb);
+    kernels_detail::sub(c, a, ca);
+    kernels_detail::sub(b, a, ba);
+    kernels_detail::cross(g, cb, grad[3 * side]);
+    kernels_detail::cross(ca, g, grad[3 * side + 1]);
+    kernels_detail::cross(g, ba, grad[3 * side + 2]);
+  }
+  return w;
+}
+
 // Narrow phase over the stored terms: every term whose closest-point distance at x is < h*
 // (contact/README.md §1). Term j acts with weight c_j (point-triangle 1, node-edge c_e, node-node
 // c_v, edge-edge its mollifier M(x)): energy c_j U(d_j), force c_j alpha_i (F n + f_T) on node
@@ -390,15 +439,57 @@ void ContactModel::narrow_phase(const double* x, const double* v, double* f) {
     ++stats_.point_point_pairs;
     active_.push_back({PairKind::point_point, c.node, c.vertex, pe.distance, out.normal_force, c.weight});
   }
+  // edge-edge: crease weight W = 1 - (1 - omega_e)(1 - omega_g) (cheap rejection of flat-flat
+  // pairs first), energy W M U
+  if (!ee_candidates_.empty() && params_.crease_angle > 0) {
+    crease_cos_lo_ = std::cos(0.5 * params_.crease_angle);
+    crease_inv_width_ = 1.0 / (crease_cos_lo_ - std::cos(params_.crease_angle));
+    tri_normal_.resize(3 * triangles_.size());
+    tri_inv_area2_.resize(triangles_.size());
+    for (std::size_t t = 0; t < triangles_.size(); ++t) {
+      double e1[3], e2[3], n[3];
+      kernels_detail::sub(x + 3 * triangles_[t][1], x + 3 * triangles_[t][0], e1);
+      kernels_detail::sub(x + 3 * triangles_[t][2], x + 3 * triangles_[t][0], e2);
+      kernels_detail::cross(e1, e2, n);
+      const double inv = 1.0 / std::sqrt(kernels_detail::dot(n, n));
+      tri_inv_area2_[t] = inv;
+      for (int m = 0; m < 3; ++m) tri_normal_[3 * t + m] = n[m] * inv;
+    }
+    edge_omega_.resize(edges_.size());
+    for (int e = 0; e < static_cast<int>(edges_.size()); ++e) edge_omega_[e] = crease_weight(x, e, nullptr);
+  } else {
+    edge_omega_.assign(edges_.size(), 1.0);
+  }
   EdgeEdgeProximity ee;
+  double grad_w[4][3], grad_e[6][3], grad_g[6][3];
   for (const EeCandidate& c : ee_candidates_) {
+    const double we = edge_omega_[c.first], wg = edge_omega_[c.second];
+    const double W = 1 - (1 - we) * (1 - wg);
+    if (!(W > 0)) continue;
     if (!edge_edge_proximity(x + 3 * c.p[0], x + 3 * c.p[1], x + 3 * c.q[0], x + 3 * c.q[1], h, ee)) continue;
     nodes[0] = c.p[0], nodes[1] = c.p[1], nodes[2] = c.q[0], nodes[3] = c.q[1];
     in.alpha[0] = 1 - ee.s, in.alpha[1] = ee.s, in.alpha[2] = -(1 - ee.t), in.alpha[3] = -ee.t;
     for (int m = 0; m < 3; ++m) in.normal[m] = ee.normal[m];
-    apply(4, ee.distance, ee.mollifier, ee.grad_mollifier);
+    for (int i = 0; i < 4; ++i)
+      for (int m = 0; m < 3; ++m) grad_w[i][m] = W * ee.grad_mollifier[i][m];
+    apply(4, ee.distance, W * ee.mollifier, grad_w);
+    if (W < 1) {  // - U M grad W on the nodes of the edges' triangles
+      const double scale = out.energy * ee.mollifier;
+      const int edge[2] = {c.first, c.second};
+      const double other[2] = {1 - wg, 1 - we};
+      for (int side = 0; side < 2; ++side) {
+        double (*g)[3] = side == 0 ? grad_e : grad_g;
+        const double wi = crease_weight(x, edge[side], g);
+        if (!(wi > 0 && wi < 1)) continue;
+        const auto& ft = edge_tris_[edge[side]];
+        for (int r = 0; r < 6; ++r) {
+          const int node = triangles_[ft[r / 3]][r % 3];
+          for (int m = 0; m < 3; ++m) f[3 * node + m] -= scale * other[side] * g[r][m];
+        }
+      }
+    }
     ++stats_.edge_edge_pairs;
-    active_.push_back({PairKind::edge_edge, c.first, c.second, ee.distance, out.normal_force, ee.mollifier});
+    active_.push_back({PairKind::edge_edge, c.first, c.second, ee.distance, out.normal_force, W * ee.mollifier});
   }
   stats_.point_triangle_candidates = pt_candidates_.size();
   stats_.edge_edge_candidates = ee_candidates_.size();

@@ -147,6 +147,18 @@ class ContactModel {
   // c_v = 1 - #triangles of v - sum_{e at v} c_e; the three edges of each triangle
   std::vector<double> edge_weight_, vertex_weight_;
   std::vector<std::array<int, 3>> tri_edges_;
+  // crease weights of the edge-edge terms: the two triangles of each edge and the orientation
+  // sign (+1 if they traverse the edge in opposite directions); -1 triangles: boundary or
+  // non-manifold edge (omega = 1)
+  std::vector<std::array<int, 2>> edge_tris_;
+  std::vector<double> edge_sign_;
+  std::vector<double> tri_normal_;   // per call: #triangles*3 unit normals
+  std::vector<double> tri_inv_area2_;  // per call: 1/|(x_j - x_i) x (x_k - x_i)| [1/m^2]
+  std::vector<double> edge_omega_;     // per call: crease weight of every edge
+  double crease_cos_lo_ = 1, crease_inv_width_ = 0;
+  // omega of edge e at the current normals; grad (if not null) gets d omega/dx for the nodes of
+  // the two triangles (6 rows: triangle 0's nodes, then triangle 1's)
+  double crease_weight(const double* x, int e, double (*grad)[3]) const;
 
   // per-call buffers (capacity reused)
   std::vector<Box> tri_boxes_, edge_boxes_;

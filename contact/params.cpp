@@ -36,6 +36,8 @@ void ContactParams::validate() const {
     bad("friction_velocity", "must be > 0 and finite", friction_velocity);
   if (!(inside_tolerance >= 0 && inside_tolerance <= 0.5))
     bad("inside_tolerance", "must be in [0, 0.5]", inside_tolerance);
+  if (!(crease_angle >= 0 && crease_angle < 3.14159265358979323846))
+    bad("crease_angle", "must be in [0, pi)", crease_angle);
   if (exclude_rings < 0) bad("exclude_rings", "must be >= 0", exclude_rings);
   if (!(cell_factor > 0) || !std::isfinite(cell_factor)) bad("cell_factor", "must be > 0 and finite", cell_factor);
   if (!(skin >= 0) || !std::isfinite(skin)) bad("skin", "must be >= 0 and finite", skin);

@@ -30,9 +30,16 @@ struct ContactParams {
   // v_eps [m/s], > 0: friction regularisation; below it the friction force is viscous,
   // |f_T| = mu F |v_T| / v_eps, above it |f_T| = mu F.
   double friction_velocity = 1e-4;
-  // [-], in [0, 0.5]: a node's projection counts as inside a triangle if every barycentric
-  // weight is >= -inside_tolerance.
+  // [-], in [0, 0.5]: unused since the point-triangle term uses the closest-point distance
+  // (contact/README.md §1); kept so that scenes that set it still load.
   double inside_tolerance = 1e-3;
+  // theta_c [rad], in [0, pi): edge-edge terms act where at least one of the two edges is a crease:
+  // weight W = 1 - (1 - omega_e)(1 - omega_g), omega of an edge's dihedral angle theta (0 = flat)
+  // = 0 for theta <= theta_c/2, 1 for theta >= theta_c, a smoothstep in cos theta between
+  // (boundary and non-manifold edges: omega = 1). Between two locally
+  // flat sheets the point-triangle terms alone give the exact penalty of the gap, so edge-edge
+  // terms there only add stiffness (contact/README.md §1). 0: every edge counts as a crease.
+  double crease_angle = 10 * 3.14159265358979323846 / 180;
   // [-], >= 0: pairs whose nodes are within this graph (ring) distance of each other are
   // skipped. 0 skips only pairs that share a node (always skipped); 1 also skips pairs joined
   // by one edge, and so on.

@@ -16,6 +16,7 @@
 #include <vector>
 
 using contact::ContactModel;
+using contact::ContactParams;
 using contact_test::elastic;
 using geometry::Mesh;
 using geometry::Vec3;
@@ -223,6 +224,39 @@ BOOST_AUTO_TEST_CASE(force_is_minus_gradient_across_triangle_borders_and_in_fade
   BOOST_TEST(worst_ee <= 1e-6);
   BOOST_TEST(sum_f <= 1e-12);
   BOOST_TEST(torque <= 1e-12);
+}
+
+BOOST_AUTO_TEST_CASE(crease_weight_of_edge_edge_terms_is_differentiated_exactly) {
+  // Two gently bent sheets (dihedral angles ~2-10 deg, inside the crease fade 0 < omega < 1)
+  // crossing at 30 deg, 0.6 h* apart: edge-edge terms with weight W in (0, 1), whose gradient
+  // reaches the opposite corners of the edges' triangles.
+  const double l = 0.1, h = 0.3 * l, k = 3e3;
+  Mesh a = geometry::make_structured_rectangle(0.6, 0.6, 6, 6), b = a;
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (auto& p : a.positions) p.z() = 0.006 * u(gen);
+  for (auto& p : b.positions) {
+    const double c = std::cos(0.5), s = std::sin(0.5);
+    p = Vec3(c * (p.x() - 0.3) - s * (p.y() - 0.3) + 0.3, s * (p.x() - 0.3) + c * (p.y() - 0.3) + 0.3, 0.6 * h + 0.006 * u(gen));
+  }
+  const Mesh m = contact_test::merge(a, b);
+  ContactModel model(m, elastic(h, k));
+  const std::vector<double> x = contact_test::flat(m.positions);
+  evaluate(model, x);
+  int partial = 0;
+  for (const auto& t : model.active_pairs())
+    if (t.kind == contact::PairKind::edge_edge && t.weight < 0.999) ++partial;
+  const double err = gradient_error(model, x, 1e-8);
+  ContactParams all = elastic(h, k);
+  all.crease_angle = 0;  // every edge a crease: the previous behaviour, more edge-edge terms
+  ContactModel every(m, all);
+  evaluate(every, x);
+  std::printf("[contact] bent sheets: %d edge-edge terms (%d with crease weight < 1; %d with crease_angle 0), "
+              "max|f - f_fd|/max|f| = %.1e\n",
+              model.stats().edge_edge_pairs, partial, every.stats().edge_edge_pairs, err);
+  BOOST_TEST(partial >= 5);
+  BOOST_TEST(every.stats().penalty_energy > model.stats().penalty_energy);  // weights W < 1 there
+  BOOST_TEST(err <= 1e-6);
 }
 
 BOOST_AUTO_TEST_CASE(edge_edge_term_vanishes_continuously_at_the_edge_ends) {
