@@ -1,22 +1,26 @@
 #pragma once
 // Self-contact of a triangle membrane (physics.md §2, Provot 1997 / Bridson-Fedkiw-Anderson
-// 2002): penalty repulsion with damping and optional Coulomb friction between
-//   - point-triangle pairs (node A, triangle IJK not containing A, projection inside), and
-//   - edge-edge pairs (two edges sharing no node, closest points interior to both),
-// closer than the contact thickness h*. Energy 0.5 k_p delta^2 per active pair; its force is
-// exactly minus the gradient of that energy (contact/README.md §1), forces conserve linear and
-// angular momentum (friction: linear only). Solver-agnostic: positions, velocities and forces
-// are flat arrays of #nodes*3 values (node i at [3i], [3i+1], [3i+2]), so springmass and the
-// deal.II reference can both call it.
+// 2002): penalty repulsion with damping and optional Coulomb friction. The energy is a continuous
+// (C^1) function of the positions (contact/README.md §1):
+//   - node-surface: for each node A, sum over triangles, edges and nodes sigma not containing A
+//     of c_sigma U(d(A, sigma)), d the closest-point distance, c the inclusion-exclusion weights
+//     (1, 1 - #triangles of the edge, ...), U(d) = 0.5 k_p (h* - d)^2 for d < h*: exactly U of
+//     the distance to a locally flat sheet, wherever the closest point lies;
+//   - edge-edge: two edges sharing no node, closest points of the lines interior to both,
+//     energy W M U(d) with a mollifier M (0 at the segment ends and for parallel edges) and a
+//     crease weight W (0 between two locally flat sheets).
+// Forces are exactly minus the gradient of that energy and conserve linear and angular
+// momentum (friction: linear only). Solver-agnostic: positions, velocities and forces are flat
+// arrays of #nodes*3 values (node i at [3i], [3i+1], [3i+2]), so springmass and the deal.II
+// reference can both call it.
 //
 // Precompute/evaluate split: the constructor takes the connectivity (mesh.triangles and the
-// node count; positions come with every call), builds the unique edge list and, for
-// exclude_rings > 0, the ring neighbourhoods. With skin = 0 (default) add_forces() rebuilds the
-// broad phase from the given positions every call; with skin > 0 it keeps a Verlet candidate
-// list built with boxes inflated by h* + skin and rebuilds it only when some node has moved by
-// more than skin/2 (along some axis) since the last rebuild, with identical results
-// (contact/README.md §5). It allocates nothing once its buffers have grown to the size the
-// configuration needs.
+// node count; positions come with every call), builds the unique edge list, the weights and,
+// for exclude_rings > 0, the ring neighbourhoods. With skin = 0 (default) add_forces() rebuilds
+// the term list from the given positions every call; with skin > 0 it keeps a Verlet list of the
+// terms closer than h* + skin and rebuilds it only when some node has moved by more than skin/2
+// (Euclidean) since the last rebuild, with identical results (contact/README.md §5). It
+// allocates nothing once its buffers have grown to the size the configuration needs.
 
 #include "contact/kernels.hpp"
 #include "contact/params.hpp"
