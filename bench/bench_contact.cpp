@@ -82,6 +82,7 @@ double slope(const std::vector<double>& n, const std::vector<double>& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as they are measured, also into a file
   bool quick = false;
   double cell_factor = 1.0, skin_factor = 0.5, h_over_l = 0.5, crease_deg = -1;
   for (int i = 1; i < argc; ++i) {
