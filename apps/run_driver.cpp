@@ -93,10 +93,17 @@ PreparedRun prepare_run(const Scene& scene) {
     // 0.25 m_min / dt^2 (the default is ~4x the bound at the membrane's own step).
     const auto masses = springmass::lumped_masses(run.mesh, scene.membrane.material.density * scene.membrane.material.thickness);
     // With contact damping the explicit pair damping (lagged velocity, several pairs per node)
-    // lowers the stable penalty: case contact_stability_map measured stability up to 4x (zeta 0),
-    // 0.5x (zeta 0.5) and 0.1x (zeta 1) of 0.25 m_min/dt^2; the usable bound takes that factor.
+    // lowers the stable penalty: case contact_stability_map measures stability up to 8x (zeta 0),
+    // 4x (zeta 0.5) and 2x (zeta 1) of 0.25 m_min/dt^2 with the energy-continuous potential; the
+    // usable bound keeps a factor 4 below that.
     const double zeta = scene.contact.damping_ratio;
-    const double k_stable = contact::stable_stiffness(masses, run.dt) * (zeta <= 0 ? 1.0 : zeta <= 0.5 ? 0.5 : 0.1);
+    const double k_stable = contact::stable_stiffness(masses, run.dt) * (zeta <= 0.5 ? 1.0 : 0.5);
+    // Verlet skin: the scene's, or max(0.5 h*, l_mean / 4). The list is rebuilt when any node has
+    // moved skin/2, and in a deployment the fastest node (the tip, metres per second) sets that
+    // pace: 0.5 h* rebuilt every few steps on the Z-folded tube (82 % of the run time in the broad
+    // phase); l_mean / 4 (1.5 mm there) ran 3.9x faster with ~6 candidates per node.
+    if (run.scene.contact.skin < 0)
+      run.scene.contact.skin = std::max(0.5 * scene.contact.thickness, 0.25 * geometry::mean_edge_length(run.mesh));
     if (run.scene.contact.stiffness <= 0)
       run.scene.contact.stiffness = std::min(k_stable, contact::default_stiffness(run.mesh, scene.membrane.material.youngs_modulus,
                                                                                    scene.membrane.material.thickness));

@@ -168,8 +168,12 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (rings != std::floor(rings)) m.fail("exclude_rings", "must be a whole number");
     c.exclude_rings = static_cast<int>(rings);
     c.cell_factor = m.number("cell_factor", c.cell_factor);
-    // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); 0.5 h* by default.
-    c.skin = m.number("skin", 0.5 * c.thickness);
+    // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); default (-1) set by
+    // prepare_run from the mesh: max(0.5 h*, mean edge / 4).
+    c.skin = m.number("skin", -1.0);
+    if (c.skin != -1.0) require_non_negative(m, "skin", c.skin);
+    const double skin = c.skin;
+    c.skin = std::max(c.skin, 0.0);  // validated as given (or 0), restored below
     try {
       c.validate();
     } catch (const std::invalid_argument& e) {
@@ -177,6 +181,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       const auto colon = what.find(": ");
       m.fail(what.substr(std::string("contact.").size(), colon - std::string("contact.").size()), what.substr(colon + 2));
     }
+    c.skin = skin;
     m.finish();
     sc.has_contact = true;
   }

@@ -5,6 +5,7 @@
 #include "apps/run_driver.hpp"
 #include "apps/scene.hpp"
 #include "geometry/proximity.hpp"
+#include "springmass/hinge_drive.hpp"
 #include "springmass/pressure.hpp"
 
 #include <Eigen/Geometry>
@@ -21,14 +22,6 @@ geometry::Vec3 centroid(const std::vector<int>& nodes, const double* x) {
   geometry::Vec3 c(0, 0, 0);
   for (int n : nodes) c += geometry::Vec3(x[3 * n], x[3 * n + 1], x[3 * n + 2]);
   return c / static_cast<double>(nodes.size());
-}
-
-// Nodes of the reference tube (axis +z) within tol of the plane z = z0.
-std::vector<int> ring_nodes(const geometry::Mesh& mesh, double z0, double tol) {
-  std::vector<int> out;
-  for (int i = 0; i < mesh.num_nodes(); ++i)
-    if (std::abs(mesh.positions[i][2] - z0) < tol) out.push_back(i);
-  return out;
 }
 
 double end_to_end(const geometry::Mesh& mesh, const double* x) {
@@ -92,12 +85,10 @@ Outcome run(const CaseContext& ctx, const nlohmann::json& scene, const std::vect
     std::cerr << "  warning: the reference inflation did not reach steady state (" << rres.status << ")\n";
 
   // 3. Included angles at the fold rings (180 deg = straight).
-  const double h = scene.at("mesh").at("edge_length").get<double>();
-  const double L = scene.at("mesh").at("length").get<double>();
+  const double radius = scene.at("mesh").at("radius").get<double>();
   std::vector<std::vector<int>> rings = {mesh.node_groups.at("start_rim")};
-  for (double z : rings_z) rings.push_back(ring_nodes(mesh, z, 0.3 * h));
+  for (double z : rings_z) rings.push_back(springmass::tube_ring_nodes(mesh, z, 0.99 * radius, 1e-9));
   rings.push_back(mesh.node_groups.at("end_rim"));
-  (void)L;
   for (std::size_t k = 1; k + 1 < rings.size(); ++k) {
     const geometry::Vec3 a = centroid(rings[k], xf) - centroid(rings[k - 1], xf);
     const geometry::Vec3 b = centroid(rings[k + 1], xf) - centroid(rings[k], xf);
