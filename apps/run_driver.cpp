@@ -5,7 +5,10 @@
 #include "apps/mesh_builder.hpp"
 #include "geometry/dxf_writer.hpp"
 #include "geometry/vtu_writer.hpp"
+#include "springmass/hinge_drive.hpp"
 #include "springmass/pressure.hpp"
+
+#include <Eigen/Geometry>
 
 #include <chrono>
 #include <cmath>
@@ -34,6 +37,21 @@ PreparedRun prepare_run(const Scene& scene) {
       throw SceneError(scene.file, "boundary.fixed.group",
                        "the mesh has no node group \"" + f.group + "\" (it has: " + names + ")");
     }
+  for (std::size_t i = 0; i < scene.point_masses.size(); ++i)
+    if (!run.mesh.node_groups.count(scene.point_masses[i].group))
+      throw SceneError(scene.file, "point_masses[" + std::to_string(i) + "].group",
+                       "the mesh has no node group \"" + scene.point_masses[i].group + "\"");
+  for (std::size_t i = 0; i < scene.hinges.size(); ++i) {
+    const HingeSpec& h = scene.hinges[i];
+    const std::string key = "drives.hinges[" + std::to_string(i) + "]";
+    if (scene.mesh.shape != "tube") throw SceneError(scene.file, key, "hinges are defined on tubes (mesh.shape tube)");
+    if (!(h.fold_z < scene.mesh.length)) throw SceneError(scene.file, key + ".fold_z", "must lie inside the tube (0, length)");
+    if (h.drive) {
+      bool found = false;
+      for (const auto& c : scene.gas.compartments) found |= c.name == h.downstream;
+      if (!found) throw SceneError(scene.file, key + ".downstream", "no gas compartment \"" + h.downstream + "\"");
+    }
+  }
   std::set<int> tris;
   if (scene.pressure.groups.empty()) {
     for (int t = 0; t < run.mesh.num_triangles(); ++t) tris.insert(t);
@@ -214,10 +232,42 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   result.simulation = std::make_unique<springmass::Simulation>(run.mesh, run.initial_positions, sc.membrane,
                                                                 run.dt, sc.damping_alpha);
   springmass::Simulation& sim = *result.simulation;
+  for (const PointMassSpec& pm : sc.point_masses) {
+    const auto& nodes = run.mesh.node_groups.at(pm.group);
+    for (int node : nodes) sim.add_node_mass(node, pm.mass / static_cast<double>(nodes.size()));
+  }
   for (const FixedSpec& f : sc.fixed)
     for (int node : run.mesh.node_groups.at(f.group))
       for (int c = 0; c < 3; ++c)
         if (f.components[c]) sim.fix_dof(node, c);
+  // Hinges (physics.md §4): rings on the node levels nearest fold_z -+ near/far fractions of the
+  // link length; the axis from the start state (d_A x d_B), re-aligned every step.
+  std::vector<springmass::HingeDrive> hinges;
+  std::vector<int> hinge_region;  // pressure region of the downstream compartment, -1 = not driven
+  for (const HingeSpec& h : sc.hinges) {
+    const double scale = h.link_length > 0 ? h.link_length : std::min(h.fold_z, sc.mesh.length - h.fold_z);
+    auto ring = [&](double z) {
+      return springmass::tube_ring_nodes(run.mesh, std::clamp(z, 0.0, sc.mesh.length), 0.99 * sc.mesh.radius, 1e-9);
+    };
+    springmass::HingeRings rings{ring(h.fold_z - h.near_fraction * scale), ring(h.fold_z - h.far_fraction * scale),
+                                 ring(h.fold_z + h.near_fraction * scale), ring(h.fold_z + h.far_fraction * scale)};
+    const double* x0 = sim.positions().data();
+    const geometry::Vec3 da = springmass::ring_centroid(rings.far_a, x0) - springmass::ring_centroid(rings.near_a, x0);
+    const geometry::Vec3 db = springmass::ring_centroid(rings.far_b, x0) - springmass::ring_centroid(rings.near_b, x0);
+    geometry::Vec3 axis = da.cross(db);
+    if (axis.norm() < 1e-6 * da.norm() * db.norm()) axis = da.unitOrthogonal();  // straight start
+    springmass::hinge::HingeLaw law;
+    law.radius = sc.mesh.radius;
+    law.youngs_modulus = sc.membrane.material.youngs_modulus;
+    law.thickness = sc.membrane.material.thickness;
+    law.cantilever_length = scale;
+    law.exponent = h.exponent;
+    hinges.emplace_back(rings, axis, x0, run.mesh.num_nodes(), law);
+    int region = -1;
+    for (std::size_t j = 0; h.drive && j < sc.gas.compartments.size(); ++j)
+      if (sc.gas.compartments[j].name == h.downstream) region = static_cast<int>(j);
+    hinge_region.push_back(region);
+  }
   // Pressure: one region for a prescribed pressure, or one per gas compartment.
   int reg = -1;
   std::unique_ptr<gas::GasModel> gas_model;
@@ -253,8 +303,21 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
       if (f.components[0] && f.components[1] && f.components[2])
         for (int node : run.mesh.node_groups.at(f.group)) m[node] = std::numeric_limits<double>::infinity();
     contact_model->set_masses(m);
+  }
+  // Extra forces: contact and the hinge couples (their work is booked together as contact_work).
+  if (contact_model || !hinges.empty()) {
     contact::ContactModel* cm = contact_model.get();
-    sim.set_extra_forces([cm](const double* x, const double* v, double* f) { cm->add_forces(x, v, f); });
+    sim.set_extra_forces([cm, &hinges, &hinge_region, &sim](const double* x, const double* v, double* f) {
+      if (cm) cm->add_forces(x, v, f);
+      for (std::size_t k = 0; k < hinges.size(); ++k) {
+        if (hinge_region[k] >= 0) {
+          hinges[k].apply(x, sim.pressure_region(hinge_region[k]).gauge_pressure, f);
+        } else {
+          hinges[k].update_axis(x);
+          hinges[k].fold_angle(x);
+        }
+      }
+    });
   }
 
   const std::vector<std::pair<std::string, int>> probes = probe_nodes(run.mesh);
@@ -269,6 +332,10 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
           "gauge_pressure,volume,residual,max_displacement";
   for (int j = 0; j < n_comp; ++j) hist << ",p_gauge_" << sc.gas.compartments[j].name << ",V_" << sc.gas.compartments[j].name;
   if (contact_model) hist << ",contact_pairs,penalty_energy,max_penetration";
+  for (std::size_t k = 0; k < hinges.size(); ++k) hist << ",fold_angle_deg_" << k << ",hinge_moment_" << k;
+  // The tip: centroid of the end rim (tubes), its speed and acceleration magnitude.
+  const std::vector<int>* tip = run.mesh.node_groups.count("end_rim") ? &run.mesh.node_groups.at("end_rim") : nullptr;
+  if (tip) hist << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
   for (const auto& p : probes) hist << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
   hist << "\n" << std::setprecision(10);
 
@@ -313,6 +380,20 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         const auto& cs = contact_model->stats();
         hist << "," << cs.active_pairs() << "," << cs.penalty_energy << "," << cs.max_penetration;
         max_penetration = std::max(max_penetration, cs.max_penetration);
+      }
+      for (std::size_t k = 0; k < hinges.size(); ++k)
+        hist << "," << hinges[k].fold_angle(v.x) * 180.0 / M_PI << "," << hinges[k].last_moment();
+      if (tip) {
+        geometry::Vec3 c(0, 0, 0), vel(0, 0, 0), acc(0, 0, 0);
+        for (int node : *tip)
+          for (int d = 0; d < 3; ++d) {
+            c[d] += v.x[3 * node + d];
+            vel[d] += v.velocity(3 * node + d);
+            acc[d] += v.acceleration(3 * node + d);
+          }
+        const double inv = 1.0 / static_cast<double>(tip->size());
+        hist << "," << c[0] * inv << "," << c[1] * inv << "," << c[2] * inv << "," << vel.norm() * inv << ","
+             << acc.norm() * inv;
       }
       for (const auto& p : probes)
         for (int c = 0; c < 3; ++c) hist << "," << v.x[3 * p.second + c] - run.mesh.positions[p.second][c];

@@ -185,6 +185,46 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     m.finish();
     sc.has_contact = true;
   }
+  if (top.has("drives")) {
+    Section d = top.section("drives");
+    if (d.has("hinges")) {
+      const json& arr = d.raw("hinges");
+      if (!arr.is_array()) d.fail("hinges", "must be an array of {fold_z, link_length, downstream, ...}");
+      for (std::size_t i = 0; i < arr.size(); ++i) {
+        Section h(arr[i], d.join("hinges[" + std::to_string(i) + "]"), sc.file);
+        HingeSpec hs;
+        hs.fold_z = h.required_number("fold_z");
+        require_positive(h, "fold_z", hs.fold_z);
+        hs.drive = h.boolean("drive", true);
+        hs.link_length = h.number("link_length", 0, hs.drive);
+        if (hs.drive) require_positive(h, "link_length", hs.link_length);
+        hs.downstream = h.text("downstream", "", hs.drive);
+        hs.exponent = h.number("exponent", hs.exponent);
+        require_positive(h, "exponent", hs.exponent);
+        hs.near_fraction = h.number("near_fraction", hs.near_fraction);
+        hs.far_fraction = h.number("far_fraction", hs.far_fraction);
+        if (!(hs.near_fraction > 0 && hs.near_fraction < hs.far_fraction && hs.far_fraction <= 1))
+          h.fail("far_fraction", "need 0 < near_fraction < far_fraction <= 1");
+        if (hs.drive && !top.has("gas")) h.fail("downstream", "a driven hinge needs the gas section's pressures");
+        h.finish();
+        sc.hinges.push_back(hs);
+      }
+    }
+    d.finish();
+  }
+  if (top.has("point_masses")) {
+    const json& arr = top.raw("point_masses");
+    if (!arr.is_array()) top.fail("point_masses", "must be an array of {group, mass}");
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      Section h(arr[i], "point_masses[" + std::to_string(i) + "]", sc.file);
+      PointMassSpec pm;
+      pm.group = h.text("group", "", true);
+      pm.mass = h.required_number("mass");
+      require_positive(h, "mass", pm.mass);
+      h.finish();
+      sc.point_masses.push_back(pm);
+    }
+  }
   {
     Section m = top.section("damping");
     sc.damping_alpha = m.number("alpha", 0);

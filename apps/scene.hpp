@@ -63,6 +63,24 @@ struct OutputSpec {
   bool dxf = false;             // also DIR/states.dxf, one layer per written state
 };
 
+// A fold line of a tube watched (fold angle in history.csv) and optionally driven by the hinge
+// moment of physics.md §4 (springmass::HingeDrive): "drives": {"hinges": [...]}.
+struct HingeSpec {
+  double fold_z = 0;              // reference axial position of the fold line [m]
+  double link_length = 0;         // l of the moment law: hinge to zero-curvature point [m]
+  std::string downstream;         // gas compartment whose gauge pressure drives it ("" = not driven)
+  bool drive = true;              // apply the moment (false: only measure the angle)
+  double exponent = 3.12;         // a of Eq 30 [-]
+  double near_fraction = 0.3;     // rings at fold_z -+ near_fraction*l (forces) and -+ far_fraction*l
+  double far_fraction = 0.9;      //   (link axes), on the nearest node levels
+};
+
+// A lumped mass added to a node group, split equally over its nodes [kg] (e.g. the tip column).
+struct PointMassSpec {
+  std::string group;
+  double mass = 0;
+};
+
 struct Scene {
   std::string file;  // path it was read from (for messages)
   std::string name;
@@ -76,6 +94,8 @@ struct Scene {
   std::vector<FixedSpec> fixed;
   bool has_contact = false;          // a "contact" section: penalty self-contact (physics.md §2)
   contact::ContactParams contact;    // stiffness 0 in the scene = automatic (see prepare_run)
+  std::vector<HingeSpec> hinges;
+  std::vector<PointMassSpec> point_masses;
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
   TimeSpec time;

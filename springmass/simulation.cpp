@@ -54,6 +54,14 @@ double region_volume(const PressureRegion& region, const double* x) {
 
 void Simulation::fix_dof(int node, int component) { inv_mass_.at(3 * node + component) = 0.0; }
 
+void Simulation::add_node_mass(int node, double mass) {
+  if (started_) throw std::logic_error("add_node_mass: the simulation has started");
+  if (!(mass >= 0)) throw std::invalid_argument("add_node_mass: mass must be >= 0");
+  mass_.at(node) += mass;
+  for (int c = 0; c < 3; ++c)
+    if (inv_mass_[3 * node + c] != 0) inv_mass_[3 * node + c] = 1.0 / mass_[node];
+}
+
 int Simulation::add_pressure_region(PressureRegion region) {
   regions_.push_back(std::move(region));
   return static_cast<int>(regions_.size()) - 1;

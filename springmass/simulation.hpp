@@ -71,6 +71,8 @@ class Simulation {
              const MembraneModel& model, double dt, double damping_alpha);
 
   void fix_dof(int node, int component);  // component 0,1,2 = x,y,z; the position is held
+  // Adds a lumped mass [kg] to a node (e.g. a rigid tip fitting), before the first step.
+  void add_node_mass(int node, double mass);
   int add_pressure_region(PressureRegion region);
   void set_gauge_pressure(int region, double p) { regions_[region].gauge_pressure = p; }
   const PressureRegion& pressure_region(int region) const { return regions_[region]; }

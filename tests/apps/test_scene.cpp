@@ -65,4 +65,43 @@ BOOST_AUTO_TEST_CASE(errors_name_file_and_key) {
   BOOST_TEST(error_of("{").find("not valid JSON") != std::string::npos);
 }
 
+// The deployment keys of issue #5/#7: lids, point masses, hinges.
+BOOST_AUTO_TEST_CASE(lids_point_masses_and_hinges) {
+  const std::string tube = R"({
+  "mesh": {"shape": "tube", "radius": 0.012, "length": 0.2, "edge_length": 0.006, "compartments": 2, "closures": "lids"},
+  "material": {"youngs_modulus": 1e8, "poisson_ratio": 0.3, "density": 900, "thickness": 1e-4},
+  "point_masses": [{"group": "end_rim", "mass": 0.0757}],
+  "drives": {"hinges": [{"fold_z": 0.1, "drive": false}]},
+  "time": {"end": 0.2}
+})";
+  const inflate_app::Scene sc = parse_scene(tube, "t.json");
+  BOOST_TEST(sc.mesh.lids);
+  BOOST_TEST(sc.point_masses.size() == 1u);
+  BOOST_TEST(sc.point_masses[0].mass == 0.0757);
+  BOOST_TEST(sc.hinges.size() == 1u);
+  BOOST_TEST(!sc.hinges[0].drive);
+  BOOST_TEST(sc.hinges[0].near_fraction == 0.3);
+  auto tube_with = [&](const std::string& from, const std::string& to) {
+    std::string s = tube;
+    const auto at = s.find(from);
+    BOOST_REQUIRE(at != std::string::npos);
+    return s.replace(at, from.size(), to);
+  };
+  auto err = [&](const std::string& text) {
+    try {
+      parse_scene(text, "t.json");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  BOOST_TEST(err(tube_with("\"lids\"", "\"caps\"")) == "t.json: mesh.closures: must be \"membrane\" or \"lids\"");
+  BOOST_TEST(err(tube_with("\"mass\": 0.0757", "\"mass\": -1")).find("t.json: point_masses[0].mass") == 0);
+  // a driven hinge needs a downstream compartment, a link length and the gas pressures
+  BOOST_TEST(err(tube_with("\"drive\": false", "\"drive\": true")).find("t.json: drives.hinges[0].link_length") == 0);
+  BOOST_TEST(err(tube_with("\"drive\": false", "\"link_length\": 0.1, \"downstream\": \"c1\"")) ==
+             "t.json: drives.hinges[0].downstream: a driven hinge needs the gas section's pressures");
+  BOOST_TEST(err(tube_with("\"drive\": false", "\"drive\": false, \"near_fraction\": 0.95")).find("far_fraction") != std::string::npos);
+}
+
 BOOST_AUTO_TEST_SUITE_END()
