@@ -24,6 +24,7 @@ CaseResult gas_stiff_case(const CaseContext&);
 CaseResult gas_two_chamber_case(const CaseContext&);
 CaseResult zfold_tube_case(const CaseContext&);
 CaseResult curvefold_tube_case(const CaseContext&);
+CaseResult one_fold_tube_case(const CaseContext&);
 CaseResult hinge_law_case(const CaseContext&);
 CaseResult cantilever_springmass_case(const CaseContext&);
 CaseResult fem_cst_equivalence_case(const CaseContext&);
@@ -54,6 +55,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"gas_two_chamber", "paper Fig 12 set-up: opening at 0.9 s, 35 kPa (calibrated inlet)", gas_two_chamber_case},
       {"zfold_tube", "4-link Z-folded tube inflated to straight: length, volume, no intersection", zfold_tube_case},
       {"curvefold_tube", "8-chamber curve-folded tube (Fig 14) deploys chamber by chamber: length, volume, no intersection", curvefold_tube_case},
+      {"one_fold_tube", "paper Fig 12-13: opening at 0.9 s, 35 kPa, fold angle 40 -> 180 deg (pressure-driven spring-mass)", one_fold_tube_case},
       {"hinge_law", "exact wrinkling-cantilever curve Y*(T) (Eq 25-29) vs the fitted and the paper's Eq 30", hinge_law_case},
       {"cantilever_springmass", "pressurised wrinkling tube cantilever (spring-mass, tension field) vs the exact Y*(T)", cantilever_springmass_case},
       {"fem_cst_equivalence", "FE membrane forces = spring-mass forces on the same meshes (Green, tension field, linear CST)", fem_cst_equivalence_case},

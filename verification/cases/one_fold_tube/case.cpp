@@ -1,0 +1,144 @@
+// Case `one_fold_tube` (issue #7, paper §6, Fig 12-13): the one-fold tube with its tip column, two
+// chambers separated at the fold (a lid), nitrogen from a regulated reservoir through a calibrated
+// inlet, in the variants of the issue: (b) pressure-driven spring-mass (pressure on the membrane,
+// contact at the fold, no moment law) and (a) the same with the paper's hinge moment (corrected
+// Eq 33, driven by the downstream chamber's gauge pressure). Only (b) runs: (a) as wired
+// (drives.hinges) crushes the flattened fold zone — the couple f_i = mu x r_i on a lens-shaped
+// ring has a tiny inertia about the hinge axis, so small moments give large forces; the chambers
+// are compressed, the downstream pressure and with it M rise, and the run diverges within
+// 0.02 s (README). (c), the FE reference, needs the FE driver's gas and contact coupling (#6).
+// Both are reported as not run.
+
+#include "apps/run_driver.hpp"
+#include "apps/scene.hpp"
+#include "verification/case.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace verification {
+
+namespace {
+
+struct Variant {
+  std::string name;
+  std::vector<double> t, p0, p1, angle, tip_speed, tip_acc;
+  double opening = std::nan("");
+  bool complete = false;
+  double wall = 0;
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+// The history columns the case needs, by name.
+void read_history(const std::string& path, Variant& v) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  const auto head = split(line);
+  auto col = [&](const std::string& name) {
+    for (std::size_t i = 0; i < head.size(); ++i)
+      if (head[i] == name) return static_cast<int>(i);
+    throw std::runtime_error("one_fold_tube: history.csv has no column " + name);
+  };
+  const int ct = col("time"), c0 = col("p_gauge_c0"), c1 = col("p_gauge_c1"), ca = col("fold_angle_deg_0"),
+            cs = col("tip_speed"), cc = col("tip_acceleration");
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    v.t.push_back(std::stod(f[ct]));
+    v.p0.push_back(std::stod(f[c0]));
+    v.p1.push_back(std::stod(f[c1]));
+    v.angle.push_back(std::stod(f[ca]));
+    v.tip_speed.push_back(std::stod(f[cs]));
+    v.tip_acc.push_back(std::stod(f[cc]));
+  }
+}
+
+// First time the fold angle reaches `deg` and stays above it for the rest of the run (NaN if never).
+double time_passing(const Variant& v, double deg) {
+  double t = std::nan("");
+  for (std::size_t i = 0; i < v.t.size(); ++i) {
+    if (v.angle[i] >= deg && std::isnan(t)) t = v.t[i];
+    if (v.angle[i] < deg) t = std::nan("");
+  }
+  return t;
+}
+
+double value_at(const std::vector<double>& t, const std::vector<double>& y, double when) {
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] >= when) return y[i - 1] + (y[i] - y[i - 1]) * (when - t[i - 1]) / (t[i] - t[i - 1]);
+  return y.back();
+}
+
+Variant run_variant(const CaseContext& ctx, const std::string& name, const nlohmann::json& scene) {
+  namespace ia = inflate_app;
+  Variant v;
+  v.name = name;
+  const ia::PreparedRun run = ia::prepare_run(ia::parse_scene(scene.dump(), ctx.id + "/" + name));
+  ia::RunOptions opt;
+  opt.quiet = ctx.quiet;
+  const std::string dir = ctx.out_dir + "/" + name;
+  const ia::RunResult res = ia::run_springmass(run, dir, opt);
+  v.complete = res.complete;
+  v.wall = res.summary.value("wall_time_s", 0.0);
+  for (const auto& e : res.summary.value("gas_events", nlohmann::json::array()))
+    if (std::isnan(v.opening)) v.opening = e.at("time").get<double>();
+  read_history(dir + "/history.csv", v);
+  return v;
+}
+
+}  // namespace
+
+CaseResult one_fold_tube_case(const CaseContext& ctx) {
+  CaseResult r;
+  nlohmann::json scene = nlohmann::json::parse(std::ifstream(ctx.case_dir + "/scene.json"));
+  if (ctx.full) scene["mesh"]["edge_length"] = 0.004;
+  std::vector<Variant> vs = {run_variant(ctx, "pressure_springmass", scene)};
+
+  std::vector<std::vector<double>> rows;
+  nlohmann::json table = nlohmann::json::object();
+  std::vector<double> t175;
+  for (std::size_t k = 0; k < vs.size(); ++k) {
+    const Variant& v = vs[k];
+    for (std::size_t i = 0; i < v.t.size(); ++i)
+      rows.push_back({double(k), v.t[i], v.p0[i], v.p1[i], v.angle[i], v.tip_speed[i], v.tip_acc[i]});
+    const double a90 = time_passing(v, 90), a150 = time_passing(v, 150), a175 = time_passing(v, 175);
+    t175.push_back(a175);
+    table[v.name] = {{"complete", v.complete},       {"opening_time_s", v.opening},
+                     {"final_gauge_c0_pa", v.p0.back()}, {"final_gauge_c1_pa", v.p1.back()},
+                     {"angle_initial_deg", v.angle.front()}, {"angle_at_0.9s_deg", value_at(v.t, v.angle, 0.9)},
+                     {"angle_final_deg", v.angle.back()}, {"t_90_s", a90}, {"t_150_s", a150}, {"t_175_s", a175},
+                     {"wall_s", v.wall}};
+    if (!ctx.quiet)
+      std::cerr << "  " << v.name << ": opening " << v.opening << " s, final " << v.p0.back() << " / " << v.p1.back()
+                << " Pa, angle " << v.angle.front() << " -> " << v.angle.back() << " deg; 90/150/175 deg at " << a90
+                << " / " << a150 << " / " << a175 << " s (" << v.wall << " s wall)\n";
+    const std::string n = v.name + ": ";
+    r.at_least(n + "ran to its end (1 = complete)", v.complete ? 1.0 : 0.0, 1.0);
+    r.at_most(n + "|opening time - 0.9 s| [s]", std::abs(v.opening - 0.9), 0.05);
+    r.at_most(n + "|final p_c0 / 35 kPa - 1|", std::abs(v.p0.back() / 35e3 - 1), 0.02);
+    r.at_most(n + "|final p_c1 / 35 kPa - 1|", std::abs(v.p1.back() / 35e3 - 1), 0.02);
+    r.at_most(n + "|initial fold angle - 40 deg|", std::abs(v.angle.front() - 40), 2.0);
+    r.at_most(n + "|final fold angle - 180 deg|", std::abs(v.angle.back() - 180), 2.0);
+  }
+  table["moment_springmass"] = "not run: the hinge couple on the flattened fold zone crushes the chambers (README)";
+  table["fem_reference"] = "not run: the FE driver has no gas or contact coupling yet (issue #6)";
+  r.data["variants"] = table;
+  write_csv(ctx.out_dir + "/one_fold_tube.csv",
+            {"variant", "time", "p_gauge_c0", "p_gauge_c1", "fold_angle_deg", "tip_speed", "tip_acceleration"}, rows);
+  const std::string csv = ctx.out_dir + "/one_fold_tube.csv";
+  make_figure(r, ctx, "one_fold_tube.py", {csv, "pressures"}, "fig12_pressures.png");
+  make_figure(r, ctx, "one_fold_tube.py", {csv, "angle"}, "fig13_fold_angle.png");
+  make_figure(r, ctx, "one_fold_tube.py", {csv, "tip"}, "tip_history.png");
+  return r;
+}
+
+}  // namespace verification
