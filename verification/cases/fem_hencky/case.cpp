@@ -21,7 +21,7 @@ CaseResult fem_hencky_case(const CaseContext& ctx) {
   const std::vector<double> divisions = hencky_divisions(ctx.full);
   // The explicit solvers (FE and spring-mass) cost ~h^-3: at CI resolution they stop at a/24.
   const double explicit_max_division = ctx.full ? 1e9 : 24;
-  std::vector<double> h, e_static, h_dyn, e_explicit, e_spring;
+  std::vector<double> h, e_static, h_dyn, e_explicit, e_spring, h_profile_error;
   std::vector<std::vector<double>> rows;
   double worst_static_vs_spring = 0, worst_explicit_vs_static = 0;
   const double nan = std::nan("");
@@ -33,6 +33,19 @@ CaseResult fem_hencky_case(const CaseContext& ctx) {
     FemProblem prob = make_fem_problem(run);
     const FemOutcome st = run_fem_static(run, prob);
     const double w_st = hencky_centre_deflection(run.mesh, st.x);
+    // Profile: max over the nodes of |w_i - w_exact(r_i)| / w0.
+    const auto& mat = sc.membrane.material;
+    double profile_error = 0;
+    std::vector<std::vector<double>> profile;
+    for (int i = 0; i < run.mesh.num_nodes(); ++i) {
+      const double ri = std::hypot(run.mesh.positions[i].x(), run.mesh.positions[i].y());
+      const double wi = st.x[3 * i + 2] - run.mesh.positions[i].z();
+      const double we = setup.exact.deflection(std::min(ri, a), a, sc.pressure.gauge, mat.youngs_modulus, mat.thickness);
+      profile_error = std::max(profile_error, std::abs(wi - we) / w_exact);
+      profile.push_back({ri, wi});
+    }
+    if (k + 1 == divisions.size()) write_csv(ctx.out_dir + "/profile_fe_static.csv", {"r", "w"}, profile);
+    h_profile_error.push_back(profile_error);
     const std::string level = "a/" + std::to_string(int(divisions[k]));
     r.at_most("FE static " + level + " converged (0 = yes)", st.status == "converged" ? 0.0 : 1.0, 0.0);
     h.push_back(sc.mesh.edge_length);
@@ -57,7 +70,7 @@ CaseResult fem_hencky_case(const CaseContext& ctx) {
     rows.push_back({sc.mesh.edge_length, double(run.mesh.num_nodes()), double(run.mesh.num_triangles()), w_st,
                     e_static.back(), double(st.steps), st.residual, st.wall_time, w_ex, std::abs(w_ex - w_exact) / w_exact,
                     steps_ex, t_ex, w_sm, std::abs(w_sm - w_exact) / w_exact, t_sm, std::abs(w_st - w_sm) / w_exact,
-                    prob.setup_time});
+                    prob.setup_time, h_profile_error.back()});
     if (!ctx.quiet)
       std::cerr << "  h = " << level << ": FE static w0 = " << w_st << " (error " << e_static.back() << ", "
                 << st.steps << " Newton iterations, " << st.wall_time << " s), FE explicit " << w_ex << " (" << t_ex
@@ -66,7 +79,8 @@ CaseResult fem_hencky_case(const CaseContext& ctx) {
   write_csv(ctx.out_dir + "/convergence.csv",
             {"edge_length", "nodes", "triangles", "w_static", "error_static", "newton_iterations", "newton_residual",
              "time_static_s", "w_explicit", "error_explicit", "steps_explicit", "time_explicit_s", "w_springmass",
-             "error_springmass", "time_springmass_s", "static_vs_springmass", "fe_setup_s"},
+             "error_springmass", "time_springmass_s", "static_vs_springmass", "fe_setup_s",
+             "profile_error_static"},
             rows);
   r.data["levels"] = rows;
   const double p_static = fitted_order(h, e_static), p_explicit = fitted_order(h_dyn, e_explicit),
@@ -80,6 +94,12 @@ CaseResult fem_hencky_case(const CaseContext& ctx) {
   // gmsh meshes are not nested, so the least-squares slope is the criterion (as in `hencky`).
   r.at_most("FE static: relative error of the centre deflection at the finest level", e_static.back(), 0.01);
   r.at_least("FE static: least-squares order of convergence", p_static, 1.5);
+  const double p_profile = fitted_order(h, h_profile_error);
+  r.data["fitted_order_profile_static"] = p_profile;
+  r.at_most("FE static: max nodal profile error / w0 at the finest level", h_profile_error.back(), 0.01);
+  // Max norm over all nodes (the rim layer, where Hencky's slope is largest, dominates): P1 gives
+  // O(h^2 |log h|) at best there; measured 1.65 on the CI levels, so 1.4 leaves room for scatter.
+  r.at_least("FE static: least-squares order of the max nodal profile error", p_profile, 1.4);
   r.at_least("FE explicit: least-squares order of convergence", p_explicit, 1.5);
   // Same discrete equilibrium (Green springs = StVK P1, same nodal pressure load): the solvers
   // differ by the explicit runs' steady tolerance (3e-8 of u on the remaining-change estimate,
@@ -95,6 +115,11 @@ CaseResult fem_hencky_case(const CaseContext& ctx) {
                "FE explicit (central differences)", csv, "edge_length", "error_springmass",
                "spring-mass (Green springs)"},
               "fem_hencky_convergence.png");
+  write_hencky_exact_profile(setup, ctx.out_dir + "/profile_exact.csv");
+  make_figure(r, ctx, "profile.py",
+              {ctx.out_dir + "/profile_fe_static.csv", ctx.out_dir + "/profile_exact.csv",
+               "Hencky disc: FE static profile (finest level)", "FE static nodes"},
+              "fem_hencky_profile.png");
   return r;
 }
 

@@ -51,6 +51,16 @@ std::vector<double> hencky_divisions(bool full) {
   return divisions;
 }
 
+void write_hencky_exact_profile(const HenckySetup& s, const std::string& path) {
+  const auto& mat = s.base.membrane.material;
+  std::vector<std::vector<double>> ex;
+  for (std::size_t i = 0; i < s.exact.rho.size(); i += 10) {
+    const double r = s.exact.rho[i] * s.radius;
+    ex.push_back({r, s.exact.deflection(r, s.radius, s.base.pressure.gauge, mat.youngs_modulus, mat.thickness)});
+  }
+  write_csv(path, {"r", "w"}, ex);
+}
+
 double hencky_centre_deflection(const geometry::Mesh& mesh, const std::vector<double>& x) {
   const int c = mesh.node_groups.at("centre").front();
   return x[3 * c + 2] - mesh.positions[c].z();
@@ -60,8 +70,7 @@ CaseResult hencky_case(const CaseContext& ctx) {
   CaseResult r;
   const HenckySetup setup = hencky_setup(ctx);
   const inflate_app::Scene& base = setup.base;
-  const auto& mat = base.membrane.material;
-  const double a = setup.radius, p = base.pressure.gauge;
+  const double a = setup.radius;
   const HenckySolution& exact = setup.exact;
   const double w_exact = setup.w_exact;
   r.data["hencky_coefficient"] = exact.coefficient;
@@ -92,12 +101,10 @@ CaseResult hencky_case(const CaseContext& ctx) {
             {"edge_length", "nodes", "triangles", "centre_deflection", "relative_error", "observed_order", "steps",
              "wall_time_s"},
             rows);
-  std::vector<std::vector<double>> prof, ex;
+  std::vector<std::vector<double>> prof;
   for (std::size_t i = 0; i < finest.radius.size(); ++i) prof.push_back({finest.radius[i], finest.deflection[i]});
-  for (std::size_t i = 0; i < exact.rho.size(); i += 10)
-    ex.push_back({exact.rho[i] * a, exact.deflection(exact.rho[i] * a, a, p, mat.youngs_modulus, mat.thickness)});
   write_csv(ctx.out_dir + "/profile_numerical.csv", {"r", "w"}, prof);
-  write_csv(ctx.out_dir + "/profile_exact.csv", {"r", "w"}, ex);
+  write_hencky_exact_profile(setup, ctx.out_dir + "/profile_exact.csv");
 
   const double order = fitted_order(h, err);
   r.data["levels"] = rows;

@@ -33,6 +33,9 @@ HenckySetup hencky_setup(const CaseContext& ctx);
 // Mesh levels h = a / division: CI 4 .. 32, --full adds 48, 64, 96.
 std::vector<double> hencky_divisions(bool full);
 
+// The exact profile (r [m], w [m]) as CSV, every 10th sample of the shooting table.
+void write_hencky_exact_profile(const HenckySetup& setup, const std::string& path);
+
 // Centre deflection [m] of the node group "centre" at x (#nodes*3 [m]).
 double hencky_centre_deflection(const geometry::Mesh& mesh, const std::vector<double>& x);
 
