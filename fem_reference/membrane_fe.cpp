@@ -295,13 +295,20 @@ double MembraneFE::strain_energy(const double* x) const {
   return w;
 }
 
-void MembraneFE::element_tangents(const double* x, const ElementMatrixSink& sink) const {
+void MembraneFE::element_tangents(const double* x, const ElementMatrixSink& sink, double slack_fraction) const {
   const Impl& d = *impl_;
   double F[3][2], e[3], S[3], C[3][3], K[81];
   for (const Impl::Cell& c : d.cells) {
     Impl::kinematics(c, x, F, e);
-    d.stress(e, S, nullptr);
+    const springmass::WrinkleState state = d.stress(e, S, nullptr);
     d.material_tangent(e, C);
+    if (slack_fraction > 0 && state != springmass::WrinkleState::taut) {
+      C[0][0] += slack_fraction * d.d.d11;
+      C[1][1] += slack_fraction * d.d.d11;
+      C[0][1] += slack_fraction * d.d.d12;
+      C[1][0] += slack_fraction * d.d.d12;
+      C[2][2] += slack_fraction * d.d.d33;
+    }
     // B_a (3 Voigt rows x 3 components): de = sum_a B_a dx_a (Eq FE-4)
     double B[3][3][3];
     for (int a = 0; a < 3; ++a)

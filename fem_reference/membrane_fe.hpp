@@ -58,7 +58,9 @@ class MembraneFE {
   // Consistent tangent K = -dF_int/dx at x, element by element (Eq FE-4) [N/m]. For the
   // tension field the material part C = dS/de is a central difference of the stress kernel
   // (the law is piecewise smooth); for StVK it is D.
-  void element_tangents(const double* x, const ElementMatrixSink& sink) const;
+  // slack_fraction > 0 adds slack_fraction * D to C in wrinkled and slack elements: a tangent
+  // regularisation for Newton (the forces are unchanged, so the equilibrium is the same).
+  void element_tangents(const double* x, const ElementMatrixSink& sink, double slack_fraction = 0) const;
   // Geometric stiffness of an isotropic membrane tension N0 [N/m] (S = (N0/t) I) at the
   // reference: A N0 (g_a . g_b) I_3 per element [N/m] (StaticSolver::prestressed_start).
   void isotropic_tension_tangents(double N0, const ElementMatrixSink& sink) const;

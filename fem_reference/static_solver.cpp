@@ -163,7 +163,7 @@ NewtonReport StaticSolver::solve(double p, std::vector<double>& x, const NewtonO
       if (it == opt.max_iterations) break;
       d.K = 0;
       const ElementMatrixSink add = d.adder();
-      d.model.element_tangents(x.data(), add);
+      d.model.element_tangents(x.data(), add, opt.slack_tangent_fraction);
       d.load.element_tangents(pl, x.data(), add);
       for (std::size_t i = 0; i < n; ++i) dx[i] = R[i];
       try {

@@ -29,6 +29,9 @@ struct NewtonOptions {
   int max_iterations = 40;   // per load step
   int max_load_steps = 60;   // accepted + rejected load steps
   int max_line_search = 30;  // halvings of the Newton step
+  // Tension field: fraction of the elastic D added to the tangent of wrinkled and slack elements
+  // (MembraneFE::element_tangents); 0 = the exact tangent. The residual is not changed.
+  double slack_tangent_fraction = 0;
 };
 
 struct NewtonReport {

@@ -126,6 +126,48 @@ CaseResult fem_capped_cylinder_case(const CaseContext& ctx) {
     std::cerr << "  spring-mass steady state: FE residual " << res_sm << ", rms error differences hoop " << ds_hoop
               << ", axial " << ds_axial << "\n";
   r.data["fe_static"] = d;
+  // The same problem with the tension-field membrane (no compression, physics.md §1), started from
+  // the elastic equilibrium (continuation), with the slack/wrinkled tangent regularised.
+  {
+    inflate_app::PreparedRun run_tf = run;
+    run_tf.scene.membrane.wrinkling = springmass::Wrinkling::tension_field;
+    FemProblem prob_tf = make_fem_problem(run_tf);
+    const fem_reference::MembraneFE& fe_tf = *prob_tf.model;
+    fem_reference::StaticSolver newton_tf(fe_tf, *prob_tf.load);
+    for (const auto& fx : prob.fixed) newton_tf.fix_dof(fx[0], fx[1]);
+    std::vector<double> x_tf = st.x;
+    fem_reference::NewtonOptions o;
+    // Measured: 1e-4 and 1e-6 both converge to the same state (90 / 71 iterations); the exact
+    // tangent (0) stalls (rank-deficient in slack regions), 1e-2 converges too slowly (linear).
+    o.slack_tangent_fraction = 1e-4;
+    o.max_load_steps = 4;
+    o.max_iterations = 100;
+    const fem_reference::NewtonReport rep_tf = newton_tf.solve(sc.pressure.gauge, x_tf, o);
+    int wrinkled = 0;
+    for (int e = 0; e < fe_tf.num_cells(); ++e) {
+      int state = 0;
+      fe_tf.element_stress(x_tf.data(), e, &state);
+      wrinkled += state != 0;
+    }
+    WallStress wt = wall_stress(ctx, run.mesh, sc, "fe_static_tension_field", [&](int e) { return fe_stress_at(x_tf, e); });
+    if (!ctx.quiet)
+      std::cerr << "  FE static, tension field: " << (rep_tf.converged ? "converged" : rep_tf.message) << ", "
+                << rep_tf.iterations << " iterations, " << wrinkled << " wrinkled/slack elements, rms axial "
+                << wt.rms_axial << ", max hoop " << wt.worst_hoop << ", max axial " << wt.worst_axial << ", mean "
+                << wt.mean_hoop << " / " << wt.mean_axial << ", residual " << rep_tf.residual << ", load steps "
+                << rep_tf.load_steps << "\n";
+    nlohmann::json dt = to_json(wt);
+    dt["converged"] = rep_tf.converged;
+    dt["iterations"] = rep_tf.iterations;
+    dt["newton_residual"] = rep_tf.residual;
+    dt["wrinkled_or_slack_elements"] = wrinkled;
+    dt["slack_tangent_fraction"] = o.slack_tangent_fraction;
+    r.data["fe_static_tension_field"] = dt;
+    r.at_most("tension field: Newton converged (0 = yes)", rep_tf.converged ? 0.0 : 1.0, 0.0);
+    // The cut equilibrium fixes the mean wall stresses whatever the caps do.
+    r.at_most("tension field: |mean hoop error - elastic|", std::abs(wt.mean_hoop - w.mean_hoop), 1e-6);
+    r.at_most("tension field: |mean axial error - elastic|", std::abs(wt.mean_axial - w.mean_axial), 1e-6);
+  }
   if (!ctx.quiet)
     std::cerr << "  FE static wall: max hoop error " << w.worst_hoop << ", max axial error " << w.worst_axial
               << ", reactions / load " << reaction / load << "\n";
