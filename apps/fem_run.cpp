@@ -1,5 +1,8 @@
 #include "apps/fem_run.hpp"
 
+#include "contact/contact_model.hpp"
+#include "contact/params.hpp"
+
 #include "fem_reference/explicit_solver.hpp"
 #include "fem_reference/membrane_fe.hpp"
 #include "fem_reference/pressure_load.hpp"
@@ -7,6 +10,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,8 +66,8 @@ void check_fem_scene(const PreparedRun& run) {
   const Scene& sc = run.scene;
   if (sc.has_gas)
     throw SceneError(sc.file, "gas", "--solver fem takes a prescribed pressure only (no gas section; issue #6)");
-  if (sc.has_contact)
-    throw SceneError(sc.file, "contact", "--solver fem has no self-contact (issue #6)");
+  if (!run.pressure_lids.empty())
+    throw SceneError(sc.file, "mesh.closures", "--solver fem loads membrane triangles only: use \"membrane\" closures");
   if (sc.membrane.strain != springmass::StrainMeasure::green)
     throw SceneError(sc.file, "membrane.strain", "--solver fem is the StVK (Green strain) membrane: use \"green\"");
   const fem_reference::MembraneFE fe(run.mesh, sc.membrane.material, sc.membrane.wrinkling);
@@ -97,6 +102,22 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
       for (int c = 0; c < 3; ++c)
         if (f.components[c]) ex.fix_dof(node, c);
   ex.add_pressure(&load, 0.0);
+  // Self-contact: the same module and parameters as springmass; the penalty is capped by the FE
+  // stability bound 0.25 m_min / dt^2 (row-sum masses) with the factor prepare_run uses.
+  std::unique_ptr<contact::ContactModel> contact_model;
+  if (sc.has_contact) {
+    contact::ContactParams cp = sc.contact;
+    std::vector<double> cm = fe.lumped_masses();
+    for (const FixedSpec& f : sc.fixed)
+      if (f.components[0] && f.components[1] && f.components[2])
+        for (int node : run.mesh.node_groups.at(f.group)) cm[node] = std::numeric_limits<double>::infinity();
+    const double k_fe = contact::stable_stiffness(fe.lumped_masses(), dt) * (cp.damping_ratio <= 0.5 ? 1.0 : 0.5);
+    cp.stiffness = std::min(cp.stiffness, k_fe);
+    contact_model = std::make_unique<contact::ContactModel>(run.mesh, cp);
+    contact_model->set_masses(cm);
+    contact::ContactModel* c = contact_model.get();
+    ex.set_extra_forces([c](const double* x, const double* v, double* f) { c->add_forces(x, v, f); });
+  }
   const std::vector<std::pair<std::string, int>> probes = probe_nodes(run.mesh);
   nlohmann::json summary = summary_start(run, "fem");
   summary["dt"] = dt;

@@ -31,6 +31,7 @@ void ExplicitSolver::step() {
   model_.add_internal_forces(x_.data(), f_.data());
   for (const auto& [load, p] : loads_)
     if (p != 0) load->add_forces(p, x_.data(), f_.data());
+  if (extra_) extra_(x_.data(), v_.data(), f_.data());
   const std::size_t ndof = x_.size();
   if (!started_) {  // corrected Eq 12
     for (std::size_t i = 0; i < ndof; ++i) v_[i] = -0.5 * dt_ * f_[i] * inv_mass_[i];

@@ -10,6 +10,7 @@
 #include "fem_reference/membrane_fe.hpp"
 #include "fem_reference/pressure_load.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ class ExplicitSolver {
   void add_pressure(const PressureLoad* load, double gauge_pressure);  // [Pa]; load outlives this
   void set_gauge_pressure(int k, double p) { loads_[k].second = p; }
 
+  // Extra forces per step (self-contact from the contact module, as springmass::Simulation takes
+  // them): f += F(x_n, v_{n-1/2}); x, v, f: #nodes*3.
+  void set_extra_forces(std::function<void(const double* x, const double* v, double* f)> fn) { extra_ = std::move(fn); }
   void step();  // one step of Eq 11
 
   double time() const { return time_; }
@@ -38,6 +42,7 @@ class ExplicitSolver {
  private:
   const MembraneFE& model_;
   std::vector<std::pair<const PressureLoad*, double>> loads_;
+  std::function<void(const double*, const double*, double*)> extra_;
   std::vector<double> x_, v_, f_, inv_mass_;
   double dt_, alpha_;
   double time_ = 0;

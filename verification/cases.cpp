@@ -31,6 +31,7 @@ CaseResult fem_cst_equivalence_case(const CaseContext&);
 CaseResult fem_hencky_case(const CaseContext&);
 CaseResult speed_accuracy_hencky_case(const CaseContext&);
 CaseResult fem_capped_cylinder_case(const CaseContext&);
+CaseResult fem_vs_springmass_tube_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -62,6 +63,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"fem_hencky", "FE static and explicit vs Hencky's exact solution and vs spring-mass (convergence)", fem_hencky_case},
       {"speed_accuracy_hencky", "error vs wall time: spring-mass explicit, FE explicit, FE static", speed_accuracy_hencky_case},
       {"fem_capped_cylinder", "FE static (Newton) closed cylinder under pressure vs p r / t and p r / 2t", fem_capped_cylinder_case},
+      {"fem_vs_springmass_tube", "folded tube inflated with contact by both solvers: shapes node by node, volumes", fem_vs_springmass_tube_case},
   };
   return cases;
 }

@@ -158,6 +158,17 @@ if [ $rc -eq 1 ] && grep -q "cvode_bdf failed at t = " "$work/gas_fail.err" && g
 import json; s = json.load(open('$work/out_gas_fail/summary.json')); assert s['complete'] is False and 'failed' in s['message']
 "; then ok; else bad "failing integrator: rc=$rc $(cat "$work/gas_fail.err")"; fi
 
+# --solver fem: the base scene runs with the FE reference (same outputs, summary says so); a gas
+# scene is refused with exit 2 naming the gas section, before any output exists.
+"$INFLATE" run "$here/scenes/base.json" -o "$work/out_fem" --solver fem --quiet 2>"$work/fem.err"
+rc=$?
+if [ $rc -eq 0 ] && [ -s "$work/out_fem/series.pvd" ] && [ -s "$work/out_fem/history.csv" ] && "$PYTHON" -c "
+import json; s = json.load(open('$work/out_fem/summary.json')); assert s['solver'] == 'fem' and s['complete'] is True, s
+"; then ok; else bad "--solver fem run: rc=$rc $(cat "$work/fem.err")"; fi
+"$INFLATE" run "$here/../../scenes/one_fold_tube.json" -o "$work/out_fem_gas" --solver fem --quiet 2>"$work/fem_gas.err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q ": gas: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "--solver fem with gas: rc=$rc $(cat "$work/fem_gas.err")"; fi
+
 # Help and the case list.
 if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi
 list=$("$INFLATE" verify --list)
