@@ -1,5 +1,7 @@
 #include "apps/fem_run.hpp"
 
+#include "apps/gas_coupling.hpp"
+
 #include "contact/contact_model.hpp"
 #include "contact/params.hpp"
 
@@ -64,8 +66,9 @@ void write_state(const fs::path& file, const PreparedRun& run, const fem_referen
 
 void check_fem_scene(const PreparedRun& run) {
   const Scene& sc = run.scene;
-  if (sc.has_gas)
-    throw SceneError(sc.file, "gas", "--solver fem takes a prescribed pressure only (no gas section; issue #6)");
+  for (const auto& lids : run.compartment_lids)
+    if (!lids.empty())
+      throw SceneError(sc.file, "mesh.closures", "--solver fem loads membrane triangles only: use \"membrane\" closures");
   if (!run.pressure_lids.empty())
     throw SceneError(sc.file, "mesh.closures", "--solver fem loads membrane triangles only: use \"membrane\" closures");
   if (sc.membrane.strain != springmass::StrainMeasure::green)
@@ -87,7 +90,17 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
   fs::create_directories(dir / "states");
   const auto wall0 = clock::now();
   const fem_reference::MembraneFE fe(run.mesh, sc.membrane.material, sc.membrane.wrinkling);
-  const fem_reference::PressureLoad load(run.pressure_triangles);
+  // One load per gas compartment (coupled through GasCoupling), or the prescribed pressure.
+  std::vector<fem_reference::PressureLoad> loads;
+  if (sc.has_gas)
+    for (const auto& tris : run.compartment_triangles) loads.emplace_back(tris);
+  else
+    loads.emplace_back(run.pressure_triangles);
+  const fem_reference::PressureLoad& load = loads.front();
+  std::unique_ptr<GasCoupling> gas_coupling;
+  if (sc.has_gas) gas_coupling = std::make_unique<GasCoupling>(sc.gas, sc.integrator);
+  std::vector<double> volumes(loads.size());
+  std::string message;
   const double dt = fem_dt(run, fe.stable_time_step());
   const int n = run.mesh.num_nodes();
   std::vector<double> X(3 * n), x0(3 * n);
@@ -101,7 +114,7 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
     for (int node : run.mesh.node_groups.at(f.group))
       for (int c = 0; c < 3; ++c)
         if (f.components[c]) ex.fix_dof(node, c);
-  ex.add_pressure(&load, 0.0);
+  for (const auto& l : loads) ex.add_pressure(&l, 0.0);
   // Self-contact: the same module and parameters as springmass; the penalty is capped by the FE
   // stability bound 0.25 m_min / dt^2 (row-sum masses) with the factor prepare_run uses.
   std::unique_ptr<contact::ContactModel> contact_model;
@@ -143,8 +156,21 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
   for (long s = 0; s <= n_steps; ++s) {
     const double t = ex.time();
     const double ramp = sc.pressure.ramp_time > 0 ? std::min(1.0, t / sc.pressure.ramp_time) : 1.0;
-    const double p = sc.pressure.gauge * ramp;
-    ex.set_gauge_pressure(0, p);
+    double p = sc.pressure.gauge * ramp;
+    if (gas_coupling) {
+      for (std::size_t j = 0; j < loads.size(); ++j) volumes[j] = loads[j].volume(ex.positions().data());
+      try {
+        gas_coupling->advance(t, dt, s == 0, volumes);
+      } catch (const gas::IntegrationFailure& e) {
+        status = "diverged";
+        message = std::string("gas model: ") + e.what();
+        break;
+      }
+      for (std::size_t j = 0; j < loads.size(); ++j) ex.set_gauge_pressure(static_cast<int>(j), gas_coupling->gauge_pressure(j));
+      p = gas_coupling->gauge_pressure(0);
+    } else {
+      ex.set_gauge_pressure(0, p);
+    }
     const std::vector<double>& x = ex.positions();
     const std::vector<double>& v = ex.half_step_velocity();  // v_{n-1/2}
     const bool last = s == n_steps;
@@ -201,7 +227,14 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
   summary["complete"] = res.complete;
   summary["status"] = status;
   if (!res.complete)
-    summary["message"] = "diverged at t = " + std::to_string(ex.time()) + " s: non-finite state";
+    summary["message"] = "diverged at t = " + std::to_string(ex.time()) + " s: " + (message.empty() ? "non-finite state" : message);
+  if (gas_coupling) {
+    gas_coupling->add_summary(summary);
+    for (std::size_t j = 0; j < loads.size(); ++j) {
+      summary["gauge_pressure_" + sc.gas.compartments[j].name] = gas_coupling->gauge_pressure(static_cast<int>(j));
+      summary["volume_" + sc.gas.compartments[j].name] = loads[j].volume(res.final_positions.data());
+    }
+  }
   summary["steps"] = ex.steps_taken();
   summary["time_reached"] = ex.time();
   summary["wall_time_s"] = std::chrono::duration<double>(clock::now() - wall0).count();

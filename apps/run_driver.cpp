@@ -1,5 +1,6 @@
 #include "apps/run_driver.hpp"
 
+#include "apps/gas_coupling.hpp"
 #include "apps/gas_scene.hpp"
 #include "contact/contact_model.hpp"
 #include "apps/mesh_builder.hpp"
@@ -270,22 +271,17 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   }
   // Pressure: one region for a prescribed pressure, or one per gas compartment.
   int reg = -1;
-  std::unique_ptr<gas::GasModel> gas_model;
-  std::unique_ptr<gas::Integrator> gas_integ;
-  std::vector<double> volume_prev;
+  std::unique_ptr<GasCoupling> gas_coupling;
+  std::vector<double> volumes;
   const int n_comp = static_cast<int>(run.compartment_triangles.size());
   if (sc.has_gas) {
-    gas_model = std::make_unique<gas::GasModel>(sc.gas);
-    gas_integ = gas::Integrator::create(*gas_model, sc.integrator);
-    const std::vector<double> y0 = gas_model->initial_state();
-    gas_integ->reset(0.0, y0.data());
+    gas_coupling = std::make_unique<GasCoupling>(sc.gas, sc.integrator);
     for (int j = 0; j < n_comp; ++j) {
       springmass::PressureRegion r;
       r.name = sc.gas.compartments[j].name;
       r.triangles = run.compartment_triangles[j];
       r.lids = run.compartment_lids[j];
       sim.add_pressure_region(r);
-      volume_prev.push_back(springmass::region_volume(r, sim.positions().data()));
     }
   } else {
     springmass::PressureRegion region;
@@ -439,25 +435,19 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
 
   for (long s = 0; s <= n_steps; ++s) {
     const double t = sim.time();
-    if (gas_model) {
-      // Gas coupling: V_j and dV_j/dt from the mesh at x_n, the gas advanced to t_n (it sub-steps
-      // as its integrator needs), the gauge pressures loaded on the compartments' surfaces.
-      for (int j = 0; j < n_comp; ++j) {
-        const double vol = springmass::region_volume(sim.pressure_region(j), sim.positions().data());
-        gas_model->set_structure_volume(j, vol, s == 0 ? 0.0 : (vol - volume_prev[j]) / run.dt);
-        volume_prev[j] = vol;
+    if (gas_coupling) {
+      // Gas coupling (apps/gas_coupling.hpp): V_j at x_n, the gas advanced to t_n, the gauge
+      // pressures loaded on the compartments' surfaces.
+      volumes.resize(n_comp);
+      for (int j = 0; j < n_comp; ++j) volumes[j] = springmass::region_volume(sim.pressure_region(j), sim.positions().data());
+      try {
+        gas_coupling->advance(t, run.dt, s == 0, volumes);
+      } catch (const gas::IntegrationFailure& e) {
+        status = "diverged";
+        message = std::string("gas model: ") + e.what();
+        break;
       }
-      if (t > gas_integ->time()) {
-        try {
-          gas_integ->advance_to(t);
-        } catch (const gas::IntegrationFailure& e) {
-          status = "diverged";
-          message = std::string("gas model: ") + e.what();
-          break;
-        }
-      }
-      const gas::GasState gs = gas_model->evaluate(t, gas_integ->state().data());
-      for (int j = 0; j < n_comp; ++j) sim.set_gauge_pressure(j, gs.P[j] - sc.gas.ambient_pressure);
+      for (int j = 0; j < n_comp; ++j) sim.set_gauge_pressure(j, gas_coupling->gauge_pressure(j));
     } else {
       const double ramp = sc.pressure.ramp_time > 0 ? std::min(1.0, t / sc.pressure.ramp_time) : 1.0;
       sim.set_gauge_pressure(reg, sc.pressure.gauge * ramp);
@@ -515,11 +505,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     summary["contact_max_penetration_sampled"] = max_penetration;
     summary["contact_work"] = sim.energy().contact_work;
   }
-  if (gas_integ) {
-    summary["gas_events"] = nlohmann::json::array();
-    for (const auto& e : gas_integ->events()) summary["gas_events"].push_back({{"name", e.name}, {"time", e.time}});
-    summary["gas_rhs_evaluations"] = gas_integ->counters().rhs;
-  }
+  if (gas_coupling) gas_coupling->add_summary(summary);
   for (const auto& p : probes)
     for (int c = 0; c < 3; ++c)
       summary["displacement_" + p.first + "_" + std::string(1, char('x' + c))] =

@@ -158,8 +158,9 @@ if [ $rc -eq 1 ] && grep -q "cvode_bdf failed at t = " "$work/gas_fail.err" && g
 import json; s = json.load(open('$work/out_gas_fail/summary.json')); assert s['complete'] is False and 'failed' in s['message']
 "; then ok; else bad "failing integrator: rc=$rc $(cat "$work/gas_fail.err")"; fi
 
-# --solver fem: the base scene runs with the FE reference (same outputs, summary says so); a gas
-# scene is refused with exit 2 naming the gas section, before any output exists.
+# --solver fem: the base scene runs with the FE reference (same outputs, summary says so); a scene
+# with lids (the FE pressure load has none) is refused with exit 2 naming mesh.closures, before
+# any output exists.
 "$INFLATE" run "$here/scenes/base.json" -o "$work/out_fem" --solver fem --quiet 2>"$work/fem.err"
 rc=$?
 if [ $rc -eq 0 ] && [ -s "$work/out_fem/series.pvd" ] && [ -s "$work/out_fem/history.csv" ] && "$PYTHON" -c "
@@ -167,7 +168,7 @@ import json; s = json.load(open('$work/out_fem/summary.json')); assert s['solver
 "; then ok; else bad "--solver fem run: rc=$rc $(cat "$work/fem.err")"; fi
 "$INFLATE" run "$here/../../scenes/one_fold_tube.json" -o "$work/out_fem_gas" --solver fem --quiet 2>"$work/fem_gas.err"
 rc=$?
-if [ $rc -eq 2 ] && grep -q ": gas: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "--solver fem with gas: rc=$rc $(cat "$work/fem_gas.err")"; fi
+if [ $rc -eq 2 ] && grep -q ": mesh.closures: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "--solver fem with lids: rc=$rc $(cat "$work/fem_gas.err")"; fi
 
 # Help and the case list.
 if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi
