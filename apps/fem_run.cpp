@@ -66,11 +66,9 @@ void write_state(const fs::path& file, const PreparedRun& run, const fem_referen
 
 void check_fem_scene(const PreparedRun& run) {
   const Scene& sc = run.scene;
-  for (const auto& lids : run.compartment_lids)
-    if (!lids.empty())
-      throw SceneError(sc.file, "mesh.closures", "--solver fem loads membrane triangles only: use \"membrane\" closures");
-  if (!run.pressure_lids.empty())
-    throw SceneError(sc.file, "mesh.closures", "--solver fem loads membrane triangles only: use \"membrane\" closures");
+  if (!sc.hinges.empty())
+    for (const HingeSpec& h : sc.hinges)
+      if (h.drive) throw SceneError(sc.file, "drives.hinges", "--solver fem applies no hinge moments (set drive to false)");
   if (sc.membrane.strain != springmass::StrainMeasure::green)
     throw SceneError(sc.file, "membrane.strain", "--solver fem is the StVK (Green strain) membrane: use \"green\"");
   const fem_reference::MembraneFE fe(run.mesh, sc.membrane.material, sc.membrane.wrinkling);
@@ -93,9 +91,10 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
   // One load per gas compartment (coupled through GasCoupling), or the prescribed pressure.
   std::vector<fem_reference::PressureLoad> loads;
   if (sc.has_gas)
-    for (const auto& tris : run.compartment_triangles) loads.emplace_back(tris);
+    for (std::size_t j = 0; j < run.compartment_triangles.size(); ++j)
+      loads.emplace_back(run.compartment_triangles[j], run.compartment_lids[j]);
   else
-    loads.emplace_back(run.pressure_triangles);
+    loads.emplace_back(run.pressure_triangles, run.pressure_lids);
   const fem_reference::PressureLoad& load = loads.front();
   std::unique_ptr<GasCoupling> gas_coupling;
   if (sc.has_gas) gas_coupling = std::make_unique<GasCoupling>(sc.gas, sc.integrator);
@@ -110,6 +109,10 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
       x0[3 * i + c] = run.initial_positions[i][c];
     }
   fem_reference::ExplicitSolver ex(fe, x0, dt, sc.damping_alpha);
+  for (const PointMassSpec& pm : sc.point_masses) {
+    const auto& nodes = run.mesh.node_groups.at(pm.group);
+    for (int node : nodes) ex.add_node_mass(node, pm.mass / static_cast<double>(nodes.size()));
+  }
   for (const FixedSpec& f : sc.fixed)
     for (int node : run.mesh.node_groups.at(f.group))
       for (int c = 0; c < 3; ++c)
@@ -139,6 +142,12 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
 
   std::ofstream hist(dir / "history.csv");
   hist << "time,step,kinetic_energy,strain_energy,gauge_pressure,volume,max_displacement";
+  if (gas_coupling)
+    for (const auto& c : sc.gas.compartments) hist << ",p_gauge_" << c.name << ",V_" << c.name;
+  // Hinges are measured only (their angle), as in the spring-mass run.
+  std::vector<springmass::HingeDrive> hinges = build_hinges(run, x0.data());
+  for (std::size_t k = 0; k < hinges.size(); ++k) hist << ",fold_angle_deg_" << k << ",hinge_moment_" << k;
+  if (run.mesh.node_groups.count("end_rim")) hist << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
   for (const auto& p : probes) hist << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
   hist << "\n" << std::setprecision(10);
   geometry::PvdSeries pvd((dir / "series.pvd").string());
@@ -191,6 +200,15 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
       for (int i = 0; i < 3 * n; ++i) kin += 0.5 * m[i / 3] * v[i] * v[i];
       hist << t << "," << s << "," << kin << "," << fe.strain_energy(x.data()) << "," << p << "," << load.volume(x.data())
            << "," << umax;
+      if (gas_coupling)
+        for (std::size_t j = 0; j < loads.size(); ++j)
+          hist << "," << gas_coupling->gauge_pressure(static_cast<int>(j)) << "," << loads[j].volume(x.data());
+      for (auto& h : hinges) {
+        h.update_axis(x.data());
+        hist << "," << h.fold_angle(x.data()) * 180.0 / M_PI << ",0";
+      }
+      // only v_{n-1/2} is at hand: the tip speed from it, the acceleration not available (NaN)
+      write_tip_columns(hist, run.mesh, x.data(), v.data(), v.data(), std::nan(""));
       for (const auto& pr : probes)
         for (int c = 0; c < 3; ++c) hist << "," << x[3 * pr.second + c] - run.mesh.positions[pr.second][c];
       hist << "\n";

@@ -223,6 +223,46 @@ std::string format_seconds(double s) {
 
 }  // namespace
 
+std::vector<springmass::HingeDrive> build_hinges(const PreparedRun& run, const double* x0) {
+  const Scene& sc = run.scene;
+  std::vector<springmass::HingeDrive> hinges;
+  for (const HingeSpec& h : sc.hinges) {
+    const double scale = h.link_length > 0 ? h.link_length : std::min(h.fold_z, sc.mesh.length - h.fold_z);
+    auto ring = [&](double z) {
+      return springmass::tube_ring_nodes(run.mesh, std::clamp(z, 0.0, sc.mesh.length), 0.99 * sc.mesh.radius, 1e-9);
+    };
+    springmass::HingeRings rings{ring(h.fold_z - h.near_fraction * scale), ring(h.fold_z - h.far_fraction * scale),
+                                 ring(h.fold_z + h.near_fraction * scale), ring(h.fold_z + h.far_fraction * scale)};
+    const geometry::Vec3 da = springmass::ring_centroid(rings.far_a, x0) - springmass::ring_centroid(rings.near_a, x0);
+    const geometry::Vec3 db = springmass::ring_centroid(rings.far_b, x0) - springmass::ring_centroid(rings.near_b, x0);
+    geometry::Vec3 axis = da.cross(db);
+    if (axis.norm() < 1e-6 * da.norm() * db.norm()) axis = da.unitOrthogonal();  // straight start
+    springmass::hinge::HingeLaw law;
+    law.radius = sc.mesh.radius;
+    law.youngs_modulus = sc.membrane.material.youngs_modulus;
+    law.thickness = sc.membrane.material.thickness;
+    law.cantilever_length = scale;
+    law.exponent = h.exponent;
+    hinges.emplace_back(rings, axis, x0, run.mesh.num_nodes(), law);
+  }
+  return hinges;
+}
+
+void write_tip_columns(std::ostream& out, const geometry::Mesh& mesh, const double* x, const double* v_prev,
+                       const double* v_next, double dt) {
+  const auto it = mesh.node_groups.find("end_rim");
+  if (it == mesh.node_groups.end()) return;
+  geometry::Vec3 c(0, 0, 0), vel(0, 0, 0), acc(0, 0, 0);
+  for (int node : it->second)
+    for (int d = 0; d < 3; ++d) {
+      c[d] += x[3 * node + d];
+      vel[d] += 0.5 * (v_prev[3 * node + d] + v_next[3 * node + d]);
+      acc[d] += (v_next[3 * node + d] - v_prev[3 * node + d]) / dt;
+    }
+  const double inv = 1.0 / static_cast<double>(it->second.size());
+  out << "," << c[0] * inv << "," << c[1] * inv << "," << c[2] * inv << "," << vel.norm() * inv << "," << acc.norm() * inv;
+}
+
 RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
   const Scene& sc = run.scene;
@@ -243,27 +283,9 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         if (f.components[c]) sim.fix_dof(node, c);
   // Hinges (physics.md §4): rings on the node levels nearest fold_z -+ near/far fractions of the
   // link length; the axis from the start state (d_A x d_B), re-aligned every step.
-  std::vector<springmass::HingeDrive> hinges;
+  std::vector<springmass::HingeDrive> hinges = build_hinges(run, sim.positions().data());
   std::vector<int> hinge_region;  // pressure region of the downstream compartment, -1 = not driven
   for (const HingeSpec& h : sc.hinges) {
-    const double scale = h.link_length > 0 ? h.link_length : std::min(h.fold_z, sc.mesh.length - h.fold_z);
-    auto ring = [&](double z) {
-      return springmass::tube_ring_nodes(run.mesh, std::clamp(z, 0.0, sc.mesh.length), 0.99 * sc.mesh.radius, 1e-9);
-    };
-    springmass::HingeRings rings{ring(h.fold_z - h.near_fraction * scale), ring(h.fold_z - h.far_fraction * scale),
-                                 ring(h.fold_z + h.near_fraction * scale), ring(h.fold_z + h.far_fraction * scale)};
-    const double* x0 = sim.positions().data();
-    const geometry::Vec3 da = springmass::ring_centroid(rings.far_a, x0) - springmass::ring_centroid(rings.near_a, x0);
-    const geometry::Vec3 db = springmass::ring_centroid(rings.far_b, x0) - springmass::ring_centroid(rings.near_b, x0);
-    geometry::Vec3 axis = da.cross(db);
-    if (axis.norm() < 1e-6 * da.norm() * db.norm()) axis = da.unitOrthogonal();  // straight start
-    springmass::hinge::HingeLaw law;
-    law.radius = sc.mesh.radius;
-    law.youngs_modulus = sc.membrane.material.youngs_modulus;
-    law.thickness = sc.membrane.material.thickness;
-    law.cantilever_length = scale;
-    law.exponent = h.exponent;
-    hinges.emplace_back(rings, axis, x0, run.mesh.num_nodes(), law);
     int region = -1;
     for (std::size_t j = 0; h.drive && j < sc.gas.compartments.size(); ++j)
       if (sc.gas.compartments[j].name == h.downstream) region = static_cast<int>(j);
@@ -379,18 +401,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
       }
       for (std::size_t k = 0; k < hinges.size(); ++k)
         hist << "," << hinges[k].fold_angle(v.x) * 180.0 / M_PI << "," << hinges[k].last_moment();
-      if (tip) {
-        geometry::Vec3 c(0, 0, 0), vel(0, 0, 0), acc(0, 0, 0);
-        for (int node : *tip)
-          for (int d = 0; d < 3; ++d) {
-            c[d] += v.x[3 * node + d];
-            vel[d] += v.velocity(3 * node + d);
-            acc[d] += v.acceleration(3 * node + d);
-          }
-        const double inv = 1.0 / static_cast<double>(tip->size());
-        hist << "," << c[0] * inv << "," << c[1] * inv << "," << c[2] * inv << "," << vel.norm() * inv << ","
-             << acc.norm() * inv;
-      }
+      write_tip_columns(hist, run.mesh, v.x, v.v_prev_half, v.v_next_half, v.dt);
       for (const auto& p : probes)
         for (int c = 0; c < 3; ++c) hist << "," << v.x[3 * p.second + c] - run.mesh.positions[p.second][c];
       hist << "\n";

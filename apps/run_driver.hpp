@@ -4,11 +4,13 @@
 
 #include "apps/scene.hpp"
 #include "geometry/mesh.hpp"
+#include "springmass/hinge_drive.hpp"
 #include "springmass/simulation.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <ostream>
 #include <memory>
 #include <string>
 
@@ -54,5 +56,12 @@ std::vector<std::pair<std::string, int>> probe_nodes(const geometry::Mesh& mesh)
 nlohmann::json summary_start(const PreparedRun& run, const std::string& solver);
 
 RunResult run_springmass(const PreparedRun& run, const std::string& dir, const RunOptions& options = {});
+
+// The scene's hinges (drives.hinges) on the run's tube, oriented at positions x0 (#nodes*3 [m]).
+std::vector<springmass::HingeDrive> build_hinges(const PreparedRun& run, const double* x0);
+// history.csv columns tip_x, tip_y, tip_z, tip_speed, tip_acceleration (end-rim centroid) for a
+// mesh with an "end_rim" group (nothing otherwise); velocities v_{n-1/2}, v_{n+1/2} [m/s].
+void write_tip_columns(std::ostream& out, const geometry::Mesh& mesh, const double* x, const double* v_prev,
+                       const double* v_next, double dt);
 
 }  // namespace inflate_app

@@ -24,6 +24,15 @@ ExplicitSolver::ExplicitSolver(const MembraneFE& model, std::vector<double> x0, 
 
 void ExplicitSolver::fix_dof(int node, int component) { inv_mass_.at(3 * node + component) = 0.0; }
 
+void ExplicitSolver::add_node_mass(int node, double mass) {
+  if (started_) throw std::logic_error("ExplicitSolver::add_node_mass: the run has started");
+  if (!(mass >= 0)) throw std::invalid_argument("ExplicitSolver::add_node_mass: mass must be >= 0");
+  for (int c = 0; c < 3; ++c) {
+    double& im = inv_mass_.at(3 * node + c);
+    if (im != 0) im = 1.0 / (1.0 / im + mass);
+  }
+}
+
 void ExplicitSolver::add_pressure(const PressureLoad* load, double p) { loads_.emplace_back(load, p); }
 
 void ExplicitSolver::step() {

@@ -22,6 +22,7 @@ class ExplicitSolver {
   ExplicitSolver(const MembraneFE& model, std::vector<double> x0, double dt, double damping_alpha);
 
   void fix_dof(int node, int component);  // the position of that dof is held
+  void add_node_mass(int node, double mass);  // [kg], before the first step (e.g. a tip fitting)
   void add_pressure(const PressureLoad* load, double gauge_pressure);  // [Pa]; load outlives this
   void set_gauge_pressure(int k, double p) { loads_[k].second = p; }
 

@@ -1,5 +1,7 @@
 #include "fem_reference/pressure_load.hpp"
 
+#include <stdexcept>
+
 namespace fem_reference {
 
 namespace {
@@ -28,9 +30,11 @@ void PressureLoad::add_forces(double p, const double* x, double* f) const {
     for (int a = 0; a < 3; ++a)
       for (int i = 0; i < 3; ++i) f[3 * t[a] + i] += p * n[i] / 6;  // Eq FE-5
   }
+  for (const auto& ring : lids_) geometry::add_lid_volume_gradient(ring, p, x, f);
 }
 
 void PressureLoad::element_tangents(double p, const double* x, const ElementMatrixSink& sink) const {
+  if (!lids_.empty()) throw std::logic_error("PressureLoad::element_tangents: no tangent for lids (explicit solver only)");
   double K[81];
   for (const auto& t : triangles_) {
     const Face face(t, x);
@@ -56,7 +60,9 @@ double PressureLoad::volume(const double* x) const {
          f.x[0][1] * (f.x[1][2] * f.x[2][0] - f.x[1][0] * f.x[2][2]) +
          f.x[0][2] * (f.x[1][0] * f.x[2][1] - f.x[1][1] * f.x[2][0]);
   }
-  return v / 6;
+  v /= 6;
+  for (const auto& ring : lids_) v += geometry::lid_volume(ring, x);
+  return v;
 }
 
 }  // namespace fem_reference

@@ -17,6 +17,11 @@ class PressureLoad {
  public:
   // triangles: the loaded faces (node index triples, oriented: n2 points to where p pushes).
   explicit PressureLoad(std::vector<std::array<int, 3>> triangles) : triangles_(std::move(triangles)) {}
+  // With lids (geometry::Lid rings, oriented outward): their fans close the surface; their load is
+  // geometry::add_lid_volume_gradient. The explicit solver uses it; element_tangents throws
+  // (no lid tangent yet).
+  PressureLoad(std::vector<std::array<int, 3>> triangles, std::vector<std::vector<int>> lids)
+      : triangles_(std::move(triangles)), lids_(std::move(lids)) {}
 
   // f += p_gauge * dV/dx; x, f: #nodes*3 [m], [N]; p_gauge [Pa].
   void add_forces(double p_gauge, const double* x, double* f) const;
@@ -29,6 +34,7 @@ class PressureLoad {
 
  private:
   std::vector<std::array<int, 3>> triangles_;
+  std::vector<std::vector<int>> lids_;
 };
 
 }  // namespace fem_reference

@@ -292,6 +292,30 @@ double lid_volume(const std::vector<int>& ring, const double* x) {
   return v / 6.0;
 }
 
+void add_lid_volume_gradient(const std::vector<int>& ring, double scale, const double* x, double* g) {
+  const std::size_t n = ring.size();
+  if (n < 3) return;
+  const double s = scale / 6.0;
+  double c[3] = {0, 0, 0};
+  for (int i : ring)
+    for (int d = 0; d < 3; ++d) c[d] += x[3 * i + d] / static_cast<double>(n);
+  double gc[3] = {0, 0, 0};  // the centroid's share, handed to the ring
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* xa = x + 3 * ring[k];
+    const double* xb = x + 3 * ring[(k + 1) % n];
+    const double a0 = xa[0] - c[0], a1 = xa[1] - c[1], a2 = xa[2] - c[2];
+    const double b0 = xb[0] - c[0], b1 = xb[1] - c[1], b2 = xb[2] - c[2];
+    const double n0 = s * (a1 * b2 - a2 * b1), n1 = s * (a2 * b0 - a0 * b2), n2 = s * (a0 * b1 - a1 * b0);
+    double* ga = g + 3 * ring[k];
+    double* gb = g + 3 * ring[(k + 1) % n];
+    ga[0] += n0, ga[1] += n1, ga[2] += n2;
+    gb[0] += n0, gb[1] += n1, gb[2] += n2;
+    gc[0] += n0, gc[1] += n1, gc[2] += n2;
+  }
+  for (int i : ring)
+    for (int d = 0; d < 3; ++d) g[3 * i + d] += gc[d] / static_cast<double>(n);
+}
+
 std::vector<std::vector<int>> oriented_lids(const Mesh& mesh, const Compartment& compartment) {
   check_compartment(mesh, compartment, "oriented_lids");
   std::vector<std::vector<int>> out;

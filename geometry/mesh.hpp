@@ -101,6 +101,11 @@ std::vector<std::vector<int>> oriented_lids(const Mesh& mesh, const Compartment&
 // Volume term (1/6) sum_k c.(x_k x x_{k+1}) of a lid ring's fan [m^3], c the ring's centroid;
 // x: #nodes*3 [m].
 double lid_volume(const std::vector<int>& ring, const double* x);
+// g += scale * d(lid_volume)/dx over the ring's nodes, as the closed-surface gradient: each fan
+// face contributes (1/6)(x_k - c) x (x_{k+1} - c) to its three vertices and c's share is split
+// equally among the ring nodes (c = their mean). scale * that is the pressure load of the lid for
+// scale = p - p_a (papers/derivations.md §6b). x, g: #nodes*3.
+void add_lid_volume_gradient(const std::vector<int>& ring, double scale, const double* x, double* g);
 // Lid index by name; throws std::invalid_argument naming it if absent.
 int lid_index(const Mesh& mesh, const std::string& name);
 // The compartment's triangles with the signs applied (node order reversed where sign = -1), in

@@ -36,28 +36,7 @@ double enclosed_volume(const std::vector<std::array<int, 3>>& triangles, const d
 }
 
 void add_lid_pressure_forces(const std::vector<std::vector<int>>& lids, double p_gauge, const double* x, double* f) {
-  const double s = p_gauge / 6.0;
-  for (const auto& ring : lids) {
-    const std::size_t n = ring.size();
-    double c[3] = {0, 0, 0};
-    for (int i : ring)
-      for (int d = 0; d < 3; ++d) c[d] += x[3 * i + d] / static_cast<double>(n);
-    double fc[3] = {0, 0, 0};  // force on the centroid, handed to the ring
-    for (std::size_t k = 0; k < n; ++k) {
-      const double* xa = x + 3 * ring[k];
-      const double* xb = x + 3 * ring[(k + 1) % n];
-      const double a0 = xa[0] - c[0], a1 = xa[1] - c[1], a2 = xa[2] - c[2];
-      const double b0 = xb[0] - c[0], b1 = xb[1] - c[1], b2 = xb[2] - c[2];
-      const double n0 = s * (a1 * b2 - a2 * b1), n1 = s * (a2 * b0 - a0 * b2), n2 = s * (a0 * b1 - a1 * b0);
-      double* fa = f + 3 * ring[k];
-      double* fb = f + 3 * ring[(k + 1) % n];
-      fa[0] += n0, fa[1] += n1, fa[2] += n2;
-      fb[0] += n0, fb[1] += n1, fb[2] += n2;
-      fc[0] += n0, fc[1] += n1, fc[2] += n2;
-    }
-    for (int i : ring)
-      for (int d = 0; d < 3; ++d) f[3 * i + d] += fc[d] / static_cast<double>(n);
-  }
+  for (const auto& ring : lids) geometry::add_lid_volume_gradient(ring, p_gauge, x, f);
 }
 
 double enclosed_volume(const std::vector<std::array<int, 3>>& triangles, const std::vector<std::vector<int>>& lids,

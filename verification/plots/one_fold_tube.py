@@ -1,14 +1,14 @@
 """One-fold tube (paper Fig 12-13): one_fold_tube.py CSV WHAT PNG, WHAT = pressures | angle | tip.
 
 CSV columns: variant, time, p_gauge_c0, p_gauge_c1, fold_angle_deg, tip_speed, tip_acceleration
-(variant 0 = pressure-driven spring-mass, 1 = moment-driven spring-mass)."""
+(variant 0 = pressure-driven spring-mass, 1 = pressure-driven FE reference)."""
 import csv
 import sys
 
 import matplotlib.pyplot as plt
 
 path, what, png = sys.argv[1:4]
-names = {0: "pressure-driven spring-mass", 1: "moment-driven spring-mass (paper)"}
+names = {0: "pressure-driven spring-mass", 1: "pressure-driven FE (deal.II)"}
 data = {}
 for r in csv.DictReader(open(path)):
     data.setdefault(int(float(r["variant"])), []).append(r)

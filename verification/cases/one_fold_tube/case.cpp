@@ -2,13 +2,14 @@
 // chambers separated at the fold (a lid), nitrogen from a regulated reservoir through a calibrated
 // inlet, in the variants of the issue: (b) pressure-driven spring-mass (pressure on the membrane,
 // contact at the fold, no moment law) and (a) the same with the paper's hinge moment (corrected
-// Eq 33, driven by the downstream chamber's gauge pressure). Only (b) runs: (a) as wired
+// Eq 33, driven by the downstream chamber's gauge pressure) and (c) the FE reference (`inflate run
+// --solver fem`: the same scene, mesh, gas coupling and contact). (b) and (c) run: (a) as wired
 // (drives.hinges) crushes the flattened fold zone — the couple f_i = mu x r_i on a lens-shaped
 // ring has a tiny inertia about the hinge axis, so small moments give large forces; the chambers
 // are compressed, the downstream pressure and with it M rise, and the run diverges within
-// 0.02 s (README). (c), the FE reference, needs the FE driver's gas and contact coupling (#6).
-// Both are reported as not run.
+// 0.02 s (README); it is reported as not run.
 
+#include "apps/fem_run.hpp"
 #include "apps/run_driver.hpp"
 #include "apps/scene.hpp"
 #include "verification/case.hpp"
@@ -78,7 +79,7 @@ double value_at(const std::vector<double>& t, const std::vector<double>& y, doub
   return y.back();
 }
 
-Variant run_variant(const CaseContext& ctx, const std::string& name, const nlohmann::json& scene) {
+Variant run_variant(const CaseContext& ctx, const std::string& name, const nlohmann::json& scene, bool fem) {
   namespace ia = inflate_app;
   Variant v;
   v.name = name;
@@ -86,10 +87,19 @@ Variant run_variant(const CaseContext& ctx, const std::string& name, const nlohm
   ia::RunOptions opt;
   opt.quiet = ctx.quiet;
   const std::string dir = ctx.out_dir + "/" + name;
-  const ia::RunResult res = ia::run_springmass(run, dir, opt);
-  v.complete = res.complete;
-  v.wall = res.summary.value("wall_time_s", 0.0);
-  for (const auto& e : res.summary.value("gas_events", nlohmann::json::array()))
+  nlohmann::json summary;
+  if (fem) {
+    ia::check_fem_scene(run);
+    const ia::FemRunResult res = ia::run_fem(run, dir, opt);
+    v.complete = res.complete;
+    summary = res.summary;
+  } else {
+    const ia::RunResult res = ia::run_springmass(run, dir, opt);
+    v.complete = res.complete;
+    summary = res.summary;
+  }
+  v.wall = summary.value("wall_time_s", 0.0);
+  for (const auto& e : summary.value("gas_events", nlohmann::json::array()))
     if (std::isnan(v.opening)) v.opening = e.at("time").get<double>();
   read_history(dir + "/history.csv", v);
   return v;
@@ -101,7 +111,8 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
   CaseResult r;
   nlohmann::json scene = nlohmann::json::parse(std::ifstream(ctx.case_dir + "/scene.json"));
   if (ctx.full) scene["mesh"]["edge_length"] = 0.004;
-  std::vector<Variant> vs = {run_variant(ctx, "pressure_springmass", scene)};
+  std::vector<Variant> vs = {run_variant(ctx, "pressure_springmass", scene, false),
+                             run_variant(ctx, "pressure_fem", scene, true)};
 
   std::vector<std::vector<double>> rows;
   nlohmann::json table = nlohmann::json::object();
@@ -130,8 +141,9 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
     r.at_most(n + "|final fold angle - 180 deg|", std::abs(v.angle.back() - 180), 2.0);
   }
   table["moment_springmass"] = "not run: the hinge couple on the flattened fold zone crushes the chambers (README)";
-  table["fem_reference"] = "not run: the FE driver has no gas or contact coupling yet (issue #6)";
   r.data["variants"] = table;
+  r.data["spread_t_175_s"] = std::abs(t175[0] - t175[1]);
+  r.data["spread_opening_s"] = std::abs(vs[0].opening - vs[1].opening);
   write_csv(ctx.out_dir + "/one_fold_tube.csv",
             {"variant", "time", "p_gauge_c0", "p_gauge_c1", "fold_angle_deg", "tip_speed", "tip_acceleration"}, rows);
   const std::string csv = ctx.out_dir + "/one_fold_tube.csv";
