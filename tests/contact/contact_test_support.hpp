@@ -8,7 +8,9 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <random>
 #include <vector>
 
@@ -91,6 +93,16 @@ inline contact::ContactParams elastic(double h, double k) {
   p.stiffness = k;
   p.damping_ratio = 0;
   return p;
+}
+
+// The active pairs of the last add_forces as sorted (kind, first, second) keys, to compare broad
+// phases and Verlet-list states.
+using PairKey = std::tuple<int, int, int>;
+inline std::vector<PairKey> sorted_pairs(const contact::ContactModel& m) {
+  std::vector<PairKey> out;
+  for (const auto& a : m.active_pairs()) out.emplace_back(static_cast<int>(a.kind), a.first, a.second);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace contact_test

@@ -36,14 +36,8 @@ using geometry::Mesh;
 
 namespace {
 
-using PairKey = std::tuple<int, int, int>;  // kind, first, second
-
-std::vector<PairKey> sorted_pairs(const ContactModel& m) {
-  std::vector<PairKey> out;
-  for (const auto& a : m.active_pairs()) out.emplace_back(static_cast<int>(a.kind), a.first, a.second);
-  std::sort(out.begin(), out.end());
-  return out;
-}
+using contact_test::PairKey;
+using contact_test::sorted_pairs;
 
 }  // namespace
 
