@@ -66,9 +66,6 @@ void write_state(const fs::path& file, const PreparedRun& run, const fem_referen
 
 void check_fem_scene(const PreparedRun& run) {
   const Scene& sc = run.scene;
-  if (!sc.hinges.empty())
-    for (const HingeSpec& h : sc.hinges)
-      if (h.drive) throw SceneError(sc.file, "drives.hinges", "--solver fem applies no hinge moments (set drive to false)");
   if (sc.membrane.strain != springmass::StrainMeasure::green)
     throw SceneError(sc.file, "membrane.strain", "--solver fem is the StVK (Green strain) membrane: use \"green\"");
   const fem_reference::MembraneFE fe(run.mesh, sc.membrane.material, sc.membrane.wrinkling);
@@ -131,8 +128,22 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
     cp.stiffness = std::min(cp.stiffness, k_fe);
     contact_model = std::make_unique<contact::ContactModel>(run.mesh, cp);
     contact_model->set_masses(cm);
+  }
+  // Hinges (physics.md §4), as in the spring-mass run: measured, or driven by the downstream
+  // compartment's pressure; the link couples weighted by the row-sum masses with the point masses.
+  std::vector<double> node_masses = fe.lumped_masses();
+  for (const PointMassSpec& pm : sc.point_masses) {
+    const auto& nodes = run.mesh.node_groups.at(pm.group);
+    for (int node : nodes) node_masses[node] += pm.mass / static_cast<double>(nodes.size());
+  }
+  HingeSet hinges = build_hinges(run, x0.data(), node_masses);
+  if (contact_model || !hinges.empty()) {
     contact::ContactModel* c = contact_model.get();
-    ex.set_extra_forces([c](const double* x, const double* v, double* f) { c->add_forces(x, v, f); });
+    const GasCoupling* gas = gas_coupling.get();
+    ex.set_extra_forces([c, &hinges, gas](const double* x, const double* v, double* f) {
+      if (c) c->add_forces(x, v, f);
+      hinges.add_forces(x, gas, f);
+    });
   }
   const std::vector<std::pair<std::string, int>> probes = probe_nodes(run.mesh);
   nlohmann::json summary = summary_start(run, "fem");
@@ -144,9 +155,7 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
   hist << "time,step,kinetic_energy,strain_energy,gauge_pressure,volume,max_displacement";
   if (gas_coupling)
     for (const auto& c : sc.gas.compartments) hist << ",p_gauge_" << c.name << ",V_" << c.name;
-  // Hinges are measured only (their angle), as in the spring-mass run.
-  std::vector<springmass::HingeDrive> hinges = build_hinges(run, x0.data());
-  for (std::size_t k = 0; k < hinges.size(); ++k) hist << ",fold_angle_deg_" << k << ",hinge_moment_" << k;
+  hinges.write_header(hist);
   if (run.mesh.node_groups.count("end_rim")) hist << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
   for (const auto& p : probes) hist << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
   hist << "\n" << std::setprecision(10);
@@ -203,10 +212,7 @@ FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const 
       if (gas_coupling)
         for (std::size_t j = 0; j < loads.size(); ++j)
           hist << "," << gas_coupling->gauge_pressure(static_cast<int>(j)) << "," << loads[j].volume(x.data());
-      for (auto& h : hinges) {
-        h.update_axis(x.data());
-        hist << "," << h.fold_angle(x.data()) * 180.0 / M_PI << ",0";
-      }
+      hinges.write_columns(hist, x.data());
       // only v_{n-1/2} is at hand: the tip speed from it, the acceleration not available (NaN)
       write_tip_columns(hist, run.mesh, x.data(), v.data(), v.data(), std::nan(""));
       for (const auto& pr : probes)

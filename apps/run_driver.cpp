@@ -223,9 +223,17 @@ std::string format_seconds(double s) {
 
 }  // namespace
 
-std::vector<springmass::HingeDrive> build_hinges(const PreparedRun& run, const double* x0) {
+HingeSet build_hinges(const PreparedRun& run, const double* x0, const std::vector<double>& node_masses) {
   const Scene& sc = run.scene;
-  std::vector<springmass::HingeDrive> hinges;
+  HingeSet set;
+  // Nodes whose every dof is held take no part in a link couple.
+  std::vector<char> held(run.mesh.num_nodes(), 0);
+  for (const FixedSpec& f : sc.fixed)
+    if (f.components[0] && f.components[1] && f.components[2])
+      for (int node : run.mesh.node_groups.at(f.group)) held[node] = 1;
+  std::vector<double> folds;
+  for (const HingeSpec& h : sc.hinges) folds.push_back(h.fold_z);
+  std::sort(folds.begin(), folds.end());
   for (const HingeSpec& h : sc.hinges) {
     const double scale = h.link_length > 0 ? h.link_length : std::min(h.fold_z, sc.mesh.length - h.fold_z);
     auto ring = [&](double z) {
@@ -243,9 +251,63 @@ std::vector<springmass::HingeDrive> build_hinges(const PreparedRun& run, const d
     law.thickness = sc.membrane.material.thickness;
     law.cantilever_length = scale;
     law.exponent = h.exponent;
-    hinges.emplace_back(rings, axis, x0, run.mesh.num_nodes(), law);
+    set.drives.emplace_back(rings, axis, x0, run.mesh.num_nodes(), law);
+    if (h.couple_on_links) {
+      // The hinge ring: the wall nodes of the node level nearest the fold line (the pin force acts
+      // there). Link A from the previous fold line (or the start) up to that level, link B from it
+      // to the next fold line (or the end), by reference axial position.
+      std::vector<int> hinge_ring = ring(h.fold_z);
+      const double level = run.mesh.positions[hinge_ring[0]].z();
+      const auto it = std::lower_bound(folds.begin(), folds.end(), h.fold_z);
+      const double lo = it == folds.begin() ? -INFINITY : *(it - 1);
+      const double hi = it + 1 == folds.end() ? INFINITY : *(it + 1);
+      const double tol = 1e-9 * sc.mesh.length;
+      // A link with a clamped node passes its share (the reaction) straight to its support: a
+      // rigid clamped link would, and applying it to a light clamped link would only whip its
+      // flattened fold zone (papers/hinge_law.md §7).
+      std::vector<int> link_a, link_b;
+      bool clamped_a = false, clamped_b = false;
+      for (int i = 0; i < run.mesh.num_nodes(); ++i) {
+        const double z = run.mesh.positions[i].z();
+        const bool in_a = z > lo + tol && z < level - tol, in_b = z > level + tol && z < hi - tol;
+        if (held[i]) {
+          clamped_a |= in_a;
+          clamped_b |= in_b;
+        } else if (in_a) {
+          link_a.push_back(i);
+        } else if (in_b) {
+          link_b.push_back(i);
+        }
+      }
+      if (clamped_a) link_a.clear();
+      if (clamped_b) link_b.clear();
+      set.drives.back().spread_over_links(std::move(link_a), std::move(link_b), std::move(hinge_ring), node_masses);
+    }
+    int compartment = -1;
+    for (std::size_t j = 0; h.drive && j < sc.gas.compartments.size(); ++j)
+      if (sc.gas.compartments[j].name == h.downstream) compartment = static_cast<int>(j);
+    set.compartment.push_back(compartment);
   }
-  return hinges;
+  return set;
+}
+
+void HingeSet::write_header(std::ostream& out) const {
+  for (std::size_t k = 0; k < drives.size(); ++k) out << ",fold_angle_deg_" << k << ",hinge_moment_" << k;
+}
+
+void HingeSet::write_columns(std::ostream& out, const double* x) const {
+  for (const auto& d : drives) out << "," << d.fold_angle(x) * 180.0 / M_PI << "," << d.last_moment();
+}
+
+void HingeSet::add_forces(const double* x, const GasCoupling* gas, double* f) {
+  for (std::size_t k = 0; k < drives.size(); ++k) {
+    if (compartment[k] >= 0) {
+      drives[k].apply(x, gas->gauge_pressure(compartment[k]), f);
+    } else {
+      drives[k].update_axis(x);
+      drives[k].fold_angle(x);
+    }
+  }
 }
 
 void write_tip_columns(std::ostream& out, const geometry::Mesh& mesh, const double* x, const double* v_prev,
@@ -277,20 +339,14 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
     const auto& nodes = run.mesh.node_groups.at(pm.group);
     for (int node : nodes) sim.add_node_mass(node, pm.mass / static_cast<double>(nodes.size()));
   }
+  // Hinges (physics.md §4): rings on the node levels nearest fold_z -+ near/far fractions of the
+  // link length; the axis from the start state (d_A x d_B), re-aligned every step. Link couples
+  // are weighted by the node masses with the point masses (a tip fitting turns with its link).
+  HingeSet hinges = build_hinges(run, sim.positions().data(), sim.masses());
   for (const FixedSpec& f : sc.fixed)
     for (int node : run.mesh.node_groups.at(f.group))
       for (int c = 0; c < 3; ++c)
         if (f.components[c]) sim.fix_dof(node, c);
-  // Hinges (physics.md §4): rings on the node levels nearest fold_z -+ near/far fractions of the
-  // link length; the axis from the start state (d_A x d_B), re-aligned every step.
-  std::vector<springmass::HingeDrive> hinges = build_hinges(run, sim.positions().data());
-  std::vector<int> hinge_region;  // pressure region of the downstream compartment, -1 = not driven
-  for (const HingeSpec& h : sc.hinges) {
-    int region = -1;
-    for (std::size_t j = 0; h.drive && j < sc.gas.compartments.size(); ++j)
-      if (sc.gas.compartments[j].name == h.downstream) region = static_cast<int>(j);
-    hinge_region.push_back(region);
-  }
   // Pressure: one region for a prescribed pressure, or one per gas compartment.
   int reg = -1;
   std::unique_ptr<GasCoupling> gas_coupling;
@@ -325,16 +381,10 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
   // Extra forces: contact and the hinge couples (their work is booked together as contact_work).
   if (contact_model || !hinges.empty()) {
     contact::ContactModel* cm = contact_model.get();
-    sim.set_extra_forces([cm, &hinges, &hinge_region, &sim](const double* x, const double* v, double* f) {
+    const GasCoupling* gas = gas_coupling.get();
+    sim.set_extra_forces([cm, &hinges, gas](const double* x, const double* v, double* f) {
       if (cm) cm->add_forces(x, v, f);
-      for (std::size_t k = 0; k < hinges.size(); ++k) {
-        if (hinge_region[k] >= 0) {
-          hinges[k].apply(x, sim.pressure_region(hinge_region[k]).gauge_pressure, f);
-        } else {
-          hinges[k].update_axis(x);
-          hinges[k].fold_angle(x);
-        }
-      }
+      hinges.add_forces(x, gas, f);
     });
   }
 
@@ -350,7 +400,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
           "gauge_pressure,volume,residual,max_displacement";
   for (int j = 0; j < n_comp; ++j) hist << ",p_gauge_" << sc.gas.compartments[j].name << ",V_" << sc.gas.compartments[j].name;
   if (contact_model) hist << ",contact_pairs,penalty_energy,max_penetration";
-  for (std::size_t k = 0; k < hinges.size(); ++k) hist << ",fold_angle_deg_" << k << ",hinge_moment_" << k;
+  hinges.write_header(hist);
   // The tip: centroid of the end rim (tubes), its speed and acceleration magnitude.
   const std::vector<int>* tip = run.mesh.node_groups.count("end_rim") ? &run.mesh.node_groups.at("end_rim") : nullptr;
   if (tip) hist << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
@@ -399,8 +449,7 @@ RunResult run_springmass(const PreparedRun& run, const std::string& dir_name, co
         hist << "," << cs.active_pairs() << "," << cs.penalty_energy << "," << cs.max_penetration;
         max_penetration = std::max(max_penetration, cs.max_penetration);
       }
-      for (std::size_t k = 0; k < hinges.size(); ++k)
-        hist << "," << hinges[k].fold_angle(v.x) * 180.0 / M_PI << "," << hinges[k].last_moment();
+      hinges.write_columns(hist, v.x);
       write_tip_columns(hist, run.mesh, v.x, v.v_prev_half, v.v_next_half, v.dt);
       for (const auto& p : probes)
         for (int c = 0; c < 3; ++c) hist << "," << v.x[3 * p.second + c] - run.mesh.positions[p.second][c];

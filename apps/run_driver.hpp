@@ -57,8 +57,26 @@ nlohmann::json summary_start(const PreparedRun& run, const std::string& solver);
 
 RunResult run_springmass(const PreparedRun& run, const std::string& dir, const RunOptions& options = {});
 
-// The scene's hinges (drives.hinges) on the run's tube, oriented at positions x0 (#nodes*3 [m]).
-std::vector<springmass::HingeDrive> build_hinges(const PreparedRun& run, const double* x0);
+class GasCoupling;
+
+// The scene's hinges (drives.hinges, physics.md §4) for either solver: one HingeDrive per fold line
+// and the gas compartment whose gauge pressure drives it (-1: only measured).
+struct HingeSet {
+  std::vector<springmass::HingeDrive> drives;
+  std::vector<int> compartment;
+  bool empty() const { return drives.empty(); }
+  // Per step (extra forces): driven hinges add their couple M(theta, p_downstream) to f, measured
+  // ones update their axis and angle. gas may be null when no hinge is driven.
+  void add_forces(const double* x, const GasCoupling* gas, double* f);
+  // history.csv: ",fold_angle_deg_k,hinge_moment_k" per hinge; the values at x (angle [deg], the
+  // moment of the last add_forces [N m]).
+  void write_header(std::ostream& out) const;
+  void write_columns(std::ostream& out, const double* x) const;
+};
+// Built on the run's tube, oriented at positions x0 (#nodes*3 [m]); node_masses (#nodes [kg], with
+// the point masses: a rigid tip fitting turns with its link) weight the couple of hinges with
+// "couple": "links".
+HingeSet build_hinges(const PreparedRun& run, const double* x0, const std::vector<double>& node_masses);
 // history.csv columns tip_x, tip_y, tip_z, tip_speed, tip_acceleration (end-rim centroid) for a
 // mesh with an "end_rim" group (nothing otherwise); velocities v_{n-1/2}, v_{n+1/2} [m/s].
 void write_tip_columns(std::ostream& out, const geometry::Mesh& mesh, const double* x, const double* v_prev,

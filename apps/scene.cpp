@@ -205,6 +205,9 @@ Scene parse_scene(const std::string& text, const std::string& file) {
         hs.far_fraction = h.number("far_fraction", hs.far_fraction);
         if (!(hs.near_fraction > 0 && hs.near_fraction < hs.far_fraction && hs.far_fraction <= 1))
           h.fail("far_fraction", "need 0 < near_fraction < far_fraction <= 1");
+        const std::string couple = h.text("couple", "rings");
+        if (couple != "rings" && couple != "links") h.fail("couple", "must be \"rings\" or \"links\", not \"" + couple + "\"");
+        hs.couple_on_links = couple == "links";
         if (hs.drive && !top.has("gas")) h.fail("downstream", "a driven hinge needs the gas section's pressures");
         h.finish();
         sc.hinges.push_back(hs);

@@ -73,6 +73,8 @@ struct HingeSpec {
   double exponent = 3.12;         // a of Eq 30 [-]
   double near_fraction = 0.3;     // rings at fold_z -+ near_fraction*l (forces) and -+ far_fraction*l
   double far_fraction = 0.9;      //   (link axes), on the nearest node levels
+  bool couple_on_links = false;   // "couple": "rings" (default: on the near rings) or "links" (the
+                                  //   whole links, mass-weighted: springmass::HingeDrive::spread_over_links)
 };
 
 // A lumped mass added to a node group, split equally over its nodes [kg] (e.g. the tip column).

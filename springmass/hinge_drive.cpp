@@ -67,8 +67,7 @@ void HingeDrive::update_axis(const double* x) {
 namespace {
 // f += the minimum-norm couple of moment vector `moment` w [N m] on `nodes` (see the header):
 // f_i = mu x r_i, r_i = x_i - centroid, J mu = moment w, J = sum (|r_i|^2 I - r_i r_i^T).
-void add_ring_couple(const std::vector<int>& nodes, const Vec3& w, double moment, const double* x,
-                     double* f) {
+void add_ring_couple(const std::vector<int>& nodes, const Vec3& w, double moment, const double* x, double* f) {
   const Vec3 c = ring_centroid(nodes, x);
   Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
   for (int i : nodes) {
@@ -86,7 +85,62 @@ void add_ring_couple(const std::vector<int>& nodes, const Vec3& w, double moment
 }
 }  // namespace
 
+void HingeDrive::spread_over_links(std::vector<int> link_a, std::vector<int> link_b, std::vector<int> hinge_ring,
+                                   const std::vector<double>& node_masses) {
+  const int n = static_cast<int>(node_masses.size());
+  const std::pair<const char*, std::vector<int>*> sets[] = {
+      {"link_a", &link_a}, {"link_b", &link_b}, {"hinge_ring", &hinge_ring}};
+  if (link_a.empty() && link_b.empty()) throw std::invalid_argument("hinge link_a, link_b: both empty");
+  if (hinge_ring.empty()) throw std::invalid_argument("hinge hinge_ring: empty");
+  for (const auto& [name, set] : sets) {
+    for (int i : *set)
+      if (i < 0 || i >= n || !(node_masses[i] > 0))
+        throw std::invalid_argument(std::string("hinge ") + name + ": node " + std::to_string(i) + " outside [0, " +
+                                    std::to_string(n) + ") or without mass");
+  }
+  link_a_ = std::move(link_a);
+  link_b_ = std::move(link_b);
+  hinge_ring_ = std::move(hinge_ring);
+  weight_a_.clear();
+  weight_b_.clear();
+  for (int i : link_a_) weight_a_.push_back(node_masses[i]);
+  for (int i : link_b_) weight_b_.push_back(node_masses[i]);
+}
+
+namespace {
+// f += m_i alpha x (x_i - h) on `nodes` with J_h alpha = moment w, J_h = sum m_i (|rho|^2 I - rho
+// rho^T); returns the resultant of these forces (the pin force is its negative).
+Vec3 add_pinned_rotation_field(const std::vector<int>& nodes, const std::vector<double>& m, const Vec3& h,
+                               const Vec3& w, double moment, const double* x, double* f) {
+  Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const int i = nodes[k];
+    const Vec3 rho = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - h;
+    J += m[k] * (rho.squaredNorm() * Eigen::Matrix3d::Identity() - rho * rho.transpose());
+  }
+  const Vec3 alpha = J.ldlt().solve(moment * w);
+  Vec3 total = Vec3::Zero();
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const int i = nodes[k];
+    const Vec3 fi = m[k] * alpha.cross(Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]) - h);
+    for (int d = 0; d < 3; ++d) f[3 * i + d] += fi[d];
+    total += fi;
+  }
+  return total;
+}
+}  // namespace
+
 void HingeDrive::add_couple(const double* x, double moment, double* f) const {
+  if (spread_over_links()) {
+    const Vec3 h = ring_centroid(hinge_ring_, x);
+    Vec3 resultant = Vec3::Zero();
+    if (!link_b_.empty()) resultant += add_pinned_rotation_field(link_b_, weight_b_, h, axis_, moment, x, f);
+    if (!link_a_.empty()) resultant += add_pinned_rotation_field(link_a_, weight_a_, h, axis_, -moment, x, f);
+    const Vec3 pin = -resultant / static_cast<double>(hinge_ring_.size());
+    for (int i : hinge_ring_)
+      for (int d = 0; d < 3; ++d) f[3 * i + d] += pin[d];
+    return;
+  }
   add_ring_couple(rings_.near_b, axis_, moment, x, f);
   add_ring_couple(rings_.near_a, axis_, -moment, x, f);
 }

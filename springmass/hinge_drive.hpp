@@ -20,6 +20,16 @@
 // is +M w on link B's near ring and -M w on link A's (action and reaction of the hinge moment),
 // so the drive adds no net force and no net moment to the structure.
 //
+// Link couples (spread_over_links): the same moment spread over every node of each link in
+// proportion to its mass, as the inertial field of a rigid rotation about the hinge point h (the
+// centroid of the fold-line ring): f_i = m_i alpha x rho_i, rho_i = x_i - h,
+// J_h alpha = M w with J_h = sum_i m_i (|rho_i|^2 I - rho_i rho_i^T), plus the pin force
+// P = -sum_i f_i shared by the fold-line ring. Resultant zero, moment M w about every point (P acts
+// through h, the ring's centroid). On a rigid link pinned at h this is exactly the force field of
+// its angular acceleration alpha, so the link is turned about the hinge without being deformed.
+// Needed where the rings beside the fold lie in the flattened fold zone: a couple on them must be
+// carried by a lens ~ the layer gap thick, which it crushes (papers/hinge_law.md §7).
+//
 // Per-step use (allocation free), e.g. inside Simulation::set_extra_forces:
 //   drive.apply(x, gauge_pressure_of_downstream_compartment, f);
 
@@ -47,6 +57,16 @@ class HingeDrive {
 
   // Included fold angle theta [rad] in [0, 2 pi) at positions x (#nodes*3 [m]).
   double fold_angle(const double* x) const;
+  // From now on the couple acts on whole links (see the header comment) instead of the near rings:
+  // link_a, link_b the nodes of each link that can move (one of them empty: that link is clamped
+  // and its share, the reaction, goes to its support), hinge_ring the nodes on the fold line
+  // (they take the pin force), node_masses #nodes [kg] (including added point masses: a rigid
+  // fitting turns with its link). The rings still define the fold angle. Throws
+  // std::invalid_argument if both links or the ring are empty, for an index outside [0, #nodes)
+  // or a non-positive mass.
+  void spread_over_links(std::vector<int> link_a, std::vector<int> link_b, std::vector<int> hinge_ring,
+                         const std::vector<double>& node_masses);
+  bool spread_over_links() const { return !hinge_ring_.empty(); }
   // f += the opening couple of moment `moment` [N m] (negative closes) about the current axis.
   void add_couple(const double* x, double moment, double* f) const;
   // Re-aligns the hinge axis with d_A x d_B (sign kept continuous); keeps the old axis when the
@@ -67,6 +87,8 @@ class HingeDrive {
                                 const double* x) const;
 
   HingeRings rings_;
+  std::vector<int> link_a_, link_b_, hinge_ring_;  // empty: the couple acts on the near rings
+  std::vector<double> weight_a_, weight_b_;      // node masses of link_a_, link_b_ [kg]
   hinge::HingeLaw law_;
   geometry::Vec3 axis_;
   double last_angle_ = M_PI, last_moment_ = 0;

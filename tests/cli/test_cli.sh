@@ -158,19 +158,19 @@ if [ $rc -eq 1 ] && grep -q "cvode_bdf failed at t = " "$work/gas_fail.err" && g
 import json; s = json.load(open('$work/out_gas_fail/summary.json')); assert s['complete'] is False and 'failed' in s['message']
 "; then ok; else bad "failing integrator: rc=$rc $(cat "$work/gas_fail.err")"; fi
 
-# --solver fem: the base scene runs with the FE reference (same outputs, summary says so); a scene
-# with a driven hinge (no hinge moments in the FE runs) is refused with exit 2 naming
-# drives.hinges, before any output exists.
+# --solver fem: the base scene runs with the FE reference (same outputs, summary says so); a hinge
+# with an unknown couple distribution is refused with exit 2 naming drives.hinges[0].couple, before
+# any output exists.
 "$INFLATE" run "$here/scenes/base.json" -o "$work/out_fem" --solver fem --quiet 2>"$work/fem.err"
 rc=$?
 if [ $rc -eq 0 ] && [ -s "$work/out_fem/series.pvd" ] && [ -s "$work/out_fem/history.csv" ] && "$PYTHON" -c "
 import json; s = json.load(open('$work/out_fem/summary.json')); assert s['solver'] == 'fem' and s['complete'] is True, s
 "; then ok; else bad "--solver fem run: rc=$rc $(cat "$work/fem.err")"; fi
 "$PYTHON" "$here/make_bad_scene.py" "$here/../../scenes/one_fold_tube.json" "$work/fem_gas.json" \
-  's["drives"]["hinges"][0] = {"fold_z": 0.1, "downstream": "c1", "link_length": 0.1}'
+  's["drives"]["hinges"][0] = {"fold_z": 0.1, "downstream": "c1", "link_length": 0.1, "couple": "tip"}'
 "$INFLATE" run "$work/fem_gas.json" -o "$work/out_fem_gas" --solver fem --quiet 2>"$work/fem_gas.err"
 rc=$?
-if [ $rc -eq 2 ] && grep -q "fem_gas.json: drives.hinges: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "--solver fem with a driven hinge: rc=$rc $(cat "$work/fem_gas.err")"; fi
+if [ $rc -eq 2 ] && grep -q "fem_gas.json: drives.hinges\[0\].couple: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "hinge with a bad couple: rc=$rc $(cat "$work/fem_gas.err")"; fi
 
 # Help and the case list.
 if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi

@@ -135,6 +135,80 @@ BOOST_AUTO_TEST_CASE(couple_has_zero_net_force_and_the_requested_moment) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(link_couple_is_a_pinned_rigid_rotation_field) {
+  // Spread over whole links with node masses m_i: f_i / m_i = alpha x (x_i - h) with one alpha
+  // per link (h = the hinge ring's centroid: the inertial field of a rigid rotation about the
+  // hinge), J_h alpha = +-M w; the hinge ring takes the pin force, so the resultant is zero and
+  // the moment is M w on link B, -M w on link A (+ its share of the pin), 0 on the structure.
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(0.5, 2.0), d(-1, 1);
+  BentTube t = bent_tube(0.9, 0.012, random_rotation(8), Vec3(-1, 0.5, 2));
+  for (double& v : t.x) v += 1e-3 * d(gen);
+  // A hinge ring at the fold point: 8 nodes on a circle about the hinge point (0 along both links).
+  const Eigen::Matrix3d rot = random_rotation(8);
+  std::vector<int> hinge_ring;
+  for (int i = 0; i < 8; ++i) {
+    const double a = 2 * M_PI * i / 8;
+    const Vec3 p = rot * Vec3(0.012 * std::cos(a), 0.004 * std::sin(a), 0.0) + Vec3(-1, 0.5, 2);
+    hinge_ring.push_back(static_cast<int>(t.x.size() / 3));
+    for (int c = 0; c < 3; ++c) t.x.push_back(p[c]);
+  }
+  const int n = static_cast<int>(t.x.size() / 3);
+  std::vector<double> m(n);
+  for (double& v : m) v = 1e-4 * u(gen);
+  m[t.rings.far_b[0]] = 0.05;  // a tip mass
+  HingeDrive drive(t.rings, t.axis, t.x.data(), n, law());
+  std::vector<int> link_a = t.rings.near_a, link_b = t.rings.near_b;
+  link_a.insert(link_a.end(), t.rings.far_a.begin(), t.rings.far_a.end());
+  link_b.insert(link_b.end(), t.rings.far_b.begin(), t.rings.far_b.end());
+  drive.spread_over_links(link_a, link_b, hinge_ring, m);
+  BOOST_TEST(drive.spread_over_links());
+  const double M = 0.031;
+  std::vector<double> f(t.x.size(), 0.0);
+  drive.add_couple(t.x.data(), M, f.data());
+  const Vec3 w = drive.axis();
+  const Vec3 h = ring_centroid(hinge_ring, t.x.data());
+  double fsum = 0;
+  for (double v : f) fsum += std::abs(v);
+  for (const auto* link : {&link_a, &link_b}) {
+    const double sign = link == &link_b ? 1.0 : -1.0;
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (int i : *link) {
+      const Vec3 rho = Vec3(t.x[3 * i], t.x[3 * i + 1], t.x[3 * i + 2]) - h;
+      J += m[i] * (rho.squaredNorm() * Eigen::Matrix3d::Identity() - rho * rho.transpose());
+    }
+    const Vec3 alpha = J.ldlt().solve(sign * M * w);
+    Vec3 force, moment;
+    resultants(*link, t.x, f, h, force, moment);
+    BOOST_TEST((moment - sign * M * w).norm() <= 1e-12 * M);  // about the hinge point
+    for (int i : *link) {
+      const Vec3 rho = Vec3(t.x[3 * i], t.x[3 * i + 1], t.x[3 * i + 2]) - h;
+      const Vec3 fi(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+      BOOST_TEST((fi / m[i] - alpha.cross(rho)).norm() <= 1e-10 * alpha.norm() * rho.norm());
+    }
+  }
+  std::vector<int> all(n);
+  for (int i = 0; i < n; ++i) all[i] = i;
+  Vec3 force, moment;
+  resultants(all, t.x, f, h, force, moment);
+  BOOST_TEST(force.norm() <= 1e-12 * fsum);  // the pin force closes the resultant
+  BOOST_TEST(moment.norm() <= 1e-12 * M);    // +M on B, -M on A: nothing on the structure
+  std::vector<double> bad = m;
+  bad[link_b[0]] = 0;
+  BOOST_CHECK_THROW(drive.spread_over_links(link_a, link_b, hinge_ring, bad), std::invalid_argument);
+  BOOST_CHECK_THROW(drive.spread_over_links(link_a, link_b, {}, m), std::invalid_argument);
+  BOOST_CHECK_THROW(drive.spread_over_links({}, {}, hinge_ring, m), std::invalid_argument);
+  // Link A clamped (empty): only link B's field and its pin force; resultant still zero, the
+  // moment about the hinge +M w (the reaction is the support's).
+  drive.spread_over_links({}, link_b, hinge_ring, m);
+  std::fill(f.begin(), f.end(), 0.0);
+  drive.add_couple(t.x.data(), M, f.data());
+  resultants(all, t.x, f, h, force, moment);
+  BOOST_TEST(force.norm() <= 1e-12 * fsum);
+  BOOST_TEST((moment - M * w).norm() <= 1e-12 * M);
+  for (int i : link_a) BOOST_TEST(f[3 * i] == 0.0);
+}
+
 BOOST_AUTO_TEST_CASE(couple_opens_the_fold) {
   // Rigid rotation of link B by +delta about the axis through the hinge: theta grows by delta and
   // the couple does the virtual work M delta (likewise link A by -delta).

@@ -1,14 +1,15 @@
 """One-fold tube (paper Fig 12-13): one_fold_tube.py CSV WHAT PNG, WHAT = pressures | angle | tip.
 
 CSV columns: variant, time, p_gauge_c0, p_gauge_c1, fold_angle_deg, tip_speed, tip_acceleration
-(variant 0 = pressure-driven spring-mass, 1 = pressure-driven FE reference)."""
+(variant 0 = (a) moment-driven spring-mass, 1 = (b) pressure-driven spring-mass, 2 = (c) pressure-driven
+FE reference)."""
 import csv
 import sys
 
 import matplotlib.pyplot as plt
 
 path, what, png = sys.argv[1:4]
-names = {0: "pressure-driven spring-mass", 1: "pressure-driven FE (deal.II)"}
+names = {0: "(a) moment-driven spring-mass", 1: "(b) pressure-driven spring-mass", 2: "(c) pressure-driven FE (deal.II)"}
 data = {}
 for r in csv.DictReader(open(path)):
     data.setdefault(int(float(r["variant"])), []).append(r)

@@ -1,19 +1,19 @@
 // Case `one_fold_tube` (issue #7, paper §6, Fig 12-13): the one-fold tube with its tip column, two
 // chambers separated at the fold (a lid), nitrogen from a regulated reservoir through a calibrated
-// inlet, in the variants of the issue: (b) pressure-driven spring-mass (pressure on the membrane,
-// contact at the fold, no moment law) and (a) the same with the paper's hinge moment (corrected
-// Eq 33, driven by the downstream chamber's gauge pressure) and (c) the FE reference (`inflate run
-// --solver fem`: the same scene, mesh, gas coupling and contact). (b) and (c) run: (a) as wired
-// (drives.hinges) crushes the flattened fold zone — the couple f_i = mu x r_i on a lens-shaped
-// ring has a tiny inertia about the hinge axis, so small moments give large forces; the chambers
-// are compressed, the downstream pressure and with it M rise, and the run diverges within
-// 0.02 s (README); it is reported as not run.
+// inlet, in the three variants of the issue: (a) moment-driven spring-mass — the paper's hinge
+// moment M(theta, p_c1) (corrected Eq 33, driven by the downstream chamber's gauge pressure) on
+// top of the pressure on the membrane; (b) pressure-driven spring-mass (pressure on the membrane,
+// contact at the fold, no moment law); (c) the pressure-driven FE reference (`inflate run --solver
+// fem`: the same scene, mesh, gas coupling and contact). In (a) the couple acts on the whole links,
+// mass-weighted (drives.hinges couple "links"): on the node rings beside the fold line, which lie
+// in the flattened fold zone, it crushes the lens and diverges (README, papers/hinge_law.md §7).
 
 #include "apps/fem_run.hpp"
 #include "apps/run_driver.hpp"
 #include "apps/scene.hpp"
 #include "verification/case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -111,7 +111,12 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
   CaseResult r;
   nlohmann::json scene = nlohmann::json::parse(std::ifstream(ctx.case_dir + "/scene.json"));
   if (ctx.full) scene["mesh"]["edge_length"] = 0.004;
-  std::vector<Variant> vs = {run_variant(ctx, "pressure_springmass", scene, false),
+  // (a): the scene with its fold line driven by the moment law (l = the whole link, free end).
+  nlohmann::json moment_scene = scene;
+  moment_scene["drives"]["hinges"][0] = {{"fold_z", 0.1}, {"drive", true}, {"link_length", 0.1},
+                                         {"downstream", "c1"}, {"couple", "links"}};
+  std::vector<Variant> vs = {run_variant(ctx, "moment_springmass", moment_scene, false),
+                             run_variant(ctx, "pressure_springmass", scene, false),
                              run_variant(ctx, "pressure_fem", scene, true)};
 
   std::vector<std::vector<double>> rows;
@@ -140,10 +145,19 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
     r.at_most(n + "|initial fold angle - 40 deg|", std::abs(v.angle.front() - 40), 2.0);
     r.at_most(n + "|final fold angle - 180 deg|", std::abs(v.angle.back() - 180), 2.0);
   }
-  table["moment_springmass"] = "not run: the hinge couple on the flattened fold zone crushes the chambers (README)";
   r.data["variants"] = table;
-  r.data["spread_t_175_s"] = std::abs(t175[0] - t175[1]);
-  r.data["spread_opening_s"] = std::abs(vs[0].opening - vs[1].opening);
+  // Spread between the variants (largest minus smallest); (a) is the paper's method, (b) and (c)
+  // the same pressure-driven physics in two discretisations.
+  auto spread = [&](const std::vector<double>& v, std::size_t from) {
+    const auto [lo, hi] = std::minmax_element(v.begin() + from, v.end());
+    return *hi - *lo;
+  };
+  std::vector<double> openings;
+  for (const Variant& v : vs) openings.push_back(v.opening);
+  r.data["spread_t_175_s_all"] = spread(t175, 0);
+  r.data["spread_t_175_s_pressure_driven"] = spread(t175, 1);
+  r.data["spread_opening_s_all"] = spread(openings, 0);
+  r.data["spread_opening_s_pressure_driven"] = spread(openings, 1);
   write_csv(ctx.out_dir + "/one_fold_tube.csv",
             {"variant", "time", "p_gauge_c0", "p_gauge_c1", "fold_angle_deg", "tip_speed", "tip_acceleration"}, rows);
   const std::string csv = ctx.out_dir + "/one_fold_tube.csv";
