@@ -1,22 +1,23 @@
 """One-fold tube (paper Fig 12-13): one_fold_tube.py CSV WHAT PNG, WHAT = pressures | angle | tip.
 
 CSV columns: variant, time, p_gauge_c0, p_gauge_c1, fold_angle_deg, tip_speed, tip_acceleration
-(variant 0 = (a) moment-driven spring-mass, 1 = (b) pressure-driven spring-mass, 2 = (c) pressure-driven
-FE reference)."""
+(variant 0 = (a) moment-driven spring-mass, 1 = (a) moment-driven FE, 2 = (b) pressure-driven
+spring-mass, 3 = (c) pressure-driven FE reference)."""
 import csv
 import sys
 
 import matplotlib.pyplot as plt
 
 path, what, png = sys.argv[1:4]
-names = {0: "(a) moment-driven spring-mass", 1: "(b) pressure-driven spring-mass", 2: "(c) pressure-driven FE (deal.II)"}
+names = {0: "(a) moment-driven spring-mass", 1: "(a) moment-driven FE (deal.II)",
+         2: "(b) pressure-driven spring-mass", 3: "(c) pressure-driven FE (deal.II)"}
 data = {}
 for r in csv.DictReader(open(path)):
     data.setdefault(int(float(r["variant"])), []).append(r)
 fig, ax = plt.subplots(figsize=(6.8, 4.3))
 for k, rows in sorted(data.items()):
     t = [float(r["time"]) for r in rows]
-    col = ["C0", "C1", "C2"][k % 3]
+    col = ["C0", "C3", "C1", "C2"][k % 4]
     if what == "pressures":
         ax.plot(t, [float(r["p_gauge_c0"]) / 1e3 for r in rows], "-", color=col, label=names[k] + ", chamber 1")
         ax.plot(t, [float(r["p_gauge_c1"]) / 1e3 for r in rows], "--", color=col, label=names[k] + ", chamber 2")

@@ -4,7 +4,8 @@
 // moment M(theta, p_c1) (corrected Eq 33, driven by the downstream chamber's gauge pressure) on
 // top of the pressure on the membrane; (b) pressure-driven spring-mass (pressure on the membrane,
 // contact at the fold, no moment law); (c) the pressure-driven FE reference (`inflate run --solver
-// fem`: the same scene, mesh, gas coupling and contact). In (a) the couple acts on the whole links,
+// fem`: the same scene, mesh, gas coupling and contact); (a) is also run with the FE reference
+// (the same couple on the other solver). In (a) the couple acts on the whole links,
 // mass-weighted (drives.hinges couple "links"): on the node rings beside the fold line, which lie
 // in the flattened fold zone, it crushes the lens and diverges (README, papers/hinge_law.md §7).
 
@@ -115,7 +116,9 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
   nlohmann::json moment_scene = scene;
   moment_scene["drives"]["hinges"][0] = {{"fold_z", 0.1}, {"drive", true}, {"link_length", 0.1},
                                          {"downstream", "c1"}, {"couple", "links"}};
+  // The moment drive is also run with the FE reference: the same couple on the other solver.
   std::vector<Variant> vs = {run_variant(ctx, "moment_springmass", moment_scene, false),
+                             run_variant(ctx, "moment_fem", moment_scene, true),
                              run_variant(ctx, "pressure_springmass", scene, false),
                              run_variant(ctx, "pressure_fem", scene, true)};
 
@@ -148,16 +151,18 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
   r.data["variants"] = table;
   // Spread between the variants (largest minus smallest); (a) is the paper's method, (b) and (c)
   // the same pressure-driven physics in two discretisations.
-  auto spread = [&](const std::vector<double>& v, std::size_t from) {
-    const auto [lo, hi] = std::minmax_element(v.begin() + from, v.end());
+  auto spread = [&](const std::vector<double>& v, std::size_t from, std::size_t to) {
+    const auto [lo, hi] = std::minmax_element(v.begin() + from, v.begin() + to);
     return *hi - *lo;
   };
   std::vector<double> openings;
   for (const Variant& v : vs) openings.push_back(v.opening);
-  r.data["spread_t_175_s_all"] = spread(t175, 0);
-  r.data["spread_t_175_s_pressure_driven"] = spread(t175, 1);
-  r.data["spread_opening_s_all"] = spread(openings, 0);
-  r.data["spread_opening_s_pressure_driven"] = spread(openings, 1);
+  r.data["spread_t_175_s_all"] = spread(t175, 0, 4);
+  r.data["spread_t_175_s_moment_driven"] = spread(t175, 0, 2);
+  r.data["spread_t_175_s_pressure_driven"] = spread(t175, 2, 4);
+  r.data["spread_opening_s_all"] = spread(openings, 0, 4);
+  r.data["spread_opening_s_moment_driven"] = spread(openings, 0, 2);
+  r.data["spread_opening_s_pressure_driven"] = spread(openings, 2, 4);
   write_csv(ctx.out_dir + "/one_fold_tube.csv",
             {"variant", "time", "p_gauge_c0", "p_gauge_c1", "fold_angle_deg", "tip_speed", "tip_acceleration"}, rows);
   const std::string csv = ctx.out_dir + "/one_fold_tube.csv";
