@@ -27,6 +27,7 @@ CaseResult curvefold_tube_case(const CaseContext&);
 CaseResult one_fold_tube_case(const CaseContext&);
 CaseResult hinge_law_case(const CaseContext&);
 CaseResult cantilever_springmass_case(const CaseContext&);
+CaseResult cantilever_fem_case(const CaseContext&);
 CaseResult fem_cst_equivalence_case(const CaseContext&);
 CaseResult fem_hencky_case(const CaseContext&);
 CaseResult speed_accuracy_hencky_case(const CaseContext&);
@@ -59,6 +60,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"one_fold_tube", "paper Fig 12-13: opening at 0.9 s, 35 kPa, fold angle 40 -> 180 deg (pressure-driven spring-mass)", one_fold_tube_case},
       {"hinge_law", "exact wrinkling-cantilever curve Y*(T) (Eq 25-29) vs the fitted and the paper's Eq 30", hinge_law_case},
       {"cantilever_springmass", "pressurised wrinkling tube cantilever (spring-mass, tension field) vs the exact Y*(T)", cantilever_springmass_case},
+      {"cantilever_fem", "the same wrinkling tube cantilever with the FE reference (explicit, tension field) vs the exact Y*(T)", cantilever_fem_case},
       {"fem_cst_equivalence", "FE membrane forces = spring-mass forces on the same meshes (Green, tension field, linear CST)", fem_cst_equivalence_case},
       {"fem_hencky", "FE static and explicit vs Hencky's exact solution and vs spring-mass (convergence)", fem_hencky_case},
       {"speed_accuracy_hencky", "error vs wall time: spring-mass explicit, FE explicit, FE static", speed_accuracy_hencky_case},

@@ -1,0 +1,356 @@
+// The wrinkling-cantilever protocol (papers/hinge_law.md §8), shared by cases
+// `cantilever_springmass` and `cantilever_fem`.
+
+#include "verification/cantilever.hpp"
+
+#include "geometry/components.hpp"
+#include "springmass/hinge_drive.hpp"
+#include "springmass/hinge_law.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+namespace verification {
+
+namespace {
+using geometry::Vec3;
+namespace hinge = springmass::hinge;
+
+// The tension-field model wrinkles where the smaller principal STRESS reaches 0 (Miller-Hedgepeth),
+// i.e. the stress criterion, for which the section law is Eq 26-28 with nu = 0 (onset T = 1/2,
+// papers/hinge_law.md §8). physics.md's (1 - 2 nu)/2 belongs to the strain criterion.
+constexpr double nu_stress_criterion = 0.0;
+
+struct Setup {
+  double radius = 0.012, length = 0.12;  // reference tube [m]
+  double edge = 0.0025;                  // target edge length [m] (32 nodes around)
+  double pressure = 5e3;                 // gauge pressure [Pa]: hoop strain 0.45 %, tan psi <= 0.05
+  double alpha = 600;                    // mass-proportional damping [1/s] (mode 1: 716 rad/s)
+  double ramp_time = 4e-3;               // load ramp between stages [s]
+  double max_hold = 0.15;                // longest hold per stage [s]
+  double settle_window = 2e-3;           // steady: slope moved < settle_tol (relative) over it [s]
+  double settle_tol = 2e-4;
+  double runaway_slope = 5.0;            // Y' beyond which the tube has collapsed
+};
+
+Vec3 node(const std::vector<double>& x, int i) { return Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]); }
+
+// Least-squares plane z = a + b y + c x through a ring's nodes (tip load along +y, bending
+// about x): returns (a, b, c); the section rotation is tan psi = -b.
+Eigen::Vector3d ring_plane(const std::vector<int>& nodes, const std::vector<double>& x) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (int i : nodes) {
+    const Eigen::Vector3d row(1.0, x[3 * i + 1], x[3 * i]);
+    A += row * row.transpose();
+    b += row * x[3 * i + 2];
+  }
+  return A.ldlt().solve(b);
+}
+double ring_tan_psi(const std::vector<int>& nodes, const std::vector<double>& x) { return -ring_plane(nodes, x)[1]; }
+
+// Flattening of a ring in the bending plane: the cos 2 theta Fourier coefficient of its radius
+// about its centroid, in its least-squares plane, theta measured from the bending axis x, over
+// the mean radius [-]. > 0: narrower in the bending plane (y) than across it (Brazier).
+double ring_flattening(const std::vector<int>& nodes, const std::vector<double>& x) {
+  const Eigen::Vector3d pl = ring_plane(nodes, x);
+  const Vec3 n = Vec3(-pl[2], -pl[1], 1.0).normalized();
+  const Vec3 ex = (Vec3::UnitX() - n.x() * n).normalized(), ey = n.cross(ex);
+  Vec3 c = Vec3::Zero();
+  for (int i : nodes) c += node(x, i);
+  c /= static_cast<double>(nodes.size());
+  double mean = 0, a2 = 0;
+  for (int i : nodes) {
+    const Vec3 d = node(x, i) - c;
+    const double u = d.dot(ex), v = d.dot(ey), rho = std::hypot(u, v), th = std::atan2(v, u);
+    mean += rho;
+    a2 += rho * std::cos(2 * th);
+  }
+  return 2 * a2 / mean;
+}
+
+struct StagePoint {
+  double T_target = 0, T = 0, slope = 0, exact = 0, exact_strain = 0, hold = 0;
+  double segment = 0, segment_exact = 0;  // Y'(xi) - Y'(xi_inner), measured and exact
+  double wrinkled_min_T = NAN;  // smallest local T of a wrinkled interior wall element
+  double interior_max_T = 0;    // largest local T of any interior wall element
+  int wrinkled = 0;
+  bool steady = false;
+};
+
+// Profile rings: section rotation and flattening along the tube, at z = factor * r.
+constexpr double profile_z_over_r[] = {0.5, 1, 2, 3, 4, 6, 8};
+
+// Path of the other cantilever case's points in the sibling results folder ("" if absent).
+std::string sibling_points(const CaseContext& ctx, const std::string& other) {
+  const std::filesystem::path p = std::filesystem::path(ctx.out_dir).parent_path() / other / "cantilever_points.csv";
+  return std::filesystem::exists(p) ? p.string() : std::string();
+}
+}  // namespace
+
+CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_label,
+                          const CantileverSolverFactory& make_solver) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  CaseResult r;
+  Setup s;
+  if (ctx.full) s.edge *= 0.6;
+  const geometry::Mesh mesh = geometry::make_tube(s.radius, s.length, s.edge, 1, true);
+  const springmass::Material material{1.08e8, 0.3, 910, 104e-6};  // the one-fold-tube film (physics.md §6)
+  const double E = material.youngs_modulus, t = material.thickness, nu = material.poisson_ratio;
+  const std::unique_ptr<CantileverSolver> solver = make_solver(mesh, material, s.pressure, s.alpha);
+  CantileverSolver& sim = *solver;
+  const double dt = sim.dt();
+
+  // Clamp while inflating: the base cap stays in its plane z = 0 (no section rotation) but follows
+  // the inflating tube radially; rigid in-plane motion is held at the four rim points on the axes.
+  const std::vector<int>& base_rim = geometry::node_group(mesh, "start_rim");
+  const std::vector<int>& tip_rim = geometry::node_group(mesh, "end_rim");
+  for (int i = 0; i < mesh.num_nodes(); ++i)
+    if (std::abs(mesh.positions[i].z()) < 1e-12) sim.fix_dof(i, 2);
+  for (int i : base_rim) {
+    const Vec3& q = mesh.positions[i];
+    if (std::abs(q.y()) < 1e-9 * s.radius) sim.fix_dof(i, 1);
+    if (std::abs(q.x()) < 1e-9 * s.radius) sim.fix_dof(i, 0);
+  }
+  // Tip load along +y shared equally by the tip rim nodes (dead load).
+  double load = 0;  // [N]
+  const int n_tip = static_cast<int>(tip_rim.size());
+  sim.set_extra_forces([&](const double*, const double*, double* f) {
+    for (int i : tip_rim) f[3 * i + 1] += load / n_tip;
+  });
+  // The section rotation is read one radius inside the tip: the rim itself is distorted by the
+  // nodal loads (papers/hinge_law.md §8).
+  const double z_meas_ref = s.length - s.radius;
+  const std::vector<int> meas_ring = springmass::tube_ring_nodes(mesh, z_meas_ref, 0.99 * s.radius);
+  const double z_meas = mesh.positions[meas_ring[0]].z();
+  // A second ring 2 r from the base: the rotation between the two rings is free of the clamp's
+  // own rotation.
+  const std::vector<int> inner_ring = springmass::tube_ring_nodes(mesh, 2 * s.radius, 0.99 * s.radius);
+  const double z_inner = mesh.positions[inner_ring[0]].z();
+  std::vector<std::vector<int>> profile_rings;
+  std::vector<double> profile_z;
+  for (double f : profile_z_over_r) {
+    profile_rings.push_back(springmass::tube_ring_nodes(mesh, f * s.radius, 0.99 * s.radius));
+    profile_z.push_back(mesh.positions[profile_rings.back()[0]].z());
+  }
+  // Wall moment at a section z [N m]: the tip load about the section centroid (the pressure on
+  // the part beyond a cut acts through the cut's centroid).
+  auto moment_at = [&](double z) {
+    double m = 0;
+    for (int i : tip_rim) m += (sim.positions()[3 * i + 2] - z) * load / n_tip;
+    return m;
+  };
+  auto run_for = [&](double duration) {
+    const long n = static_cast<long>(std::ceil(duration / dt));
+    for (long k = 0; k < n && !sim.non_finite(); ++k) sim.step();
+  };
+
+  // 1. Inflate at zero load to a steady state; the inflated radius and length define T and Y.
+  // Then the base becomes a rigid clamp in its inflated shape (a stiff end fitting): all dofs of
+  // the base cap and rim are held, so the shear reaction spreads over the whole rim.
+  run_for(0.03);
+  for (int i = 0; i < mesh.num_nodes(); ++i)
+    if (std::abs(mesh.positions[i].z()) < 1e-12)
+      for (int c = 0; c < 2; ++c) sim.fix_dof(i, c);
+  double radius = 0;
+  int count = 0;
+  for (int i = 0; i < mesh.num_nodes(); ++i) {
+    const Vec3& q = mesh.positions[i];
+    if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > 0.25 * s.length && q.z() < 0.75 * s.length) {
+      radius += std::hypot(sim.positions()[3 * i], sim.positions()[3 * i + 1]);
+      ++count;
+    }
+  }
+  radius /= count;
+  Vec3 tip = Vec3::Zero();
+  for (int i : tip_rim) tip += node(sim.positions(), i);
+  const double length = tip.z() / n_tip;
+  const double p = s.pressure, mmax = M_PI * p * radius * radius * radius;
+  const double slope_scale = E * t / (p * length);  // Y' = slope_scale tan psi
+  const double xi = z_meas / s.length;
+  const double tan0 = ring_tan_psi(meas_ring, sim.positions());
+  const double tan0_inner = ring_tan_psi(inner_ring, sim.positions());
+  std::vector<double> tan0_profile, flat0_profile;
+  for (const auto& ring : profile_rings) {
+    tan0_profile.push_back(ring_tan_psi(ring, sim.positions()));
+    flat0_profile.push_back(ring_flattening(ring, sim.positions()));
+  }
+  const double xi_inner = z_inner / s.length;
+  const double inflation_residual = sim.relative_residual();
+  if (!ctx.quiet)
+    std::cerr << "  " << mesh.num_nodes() << " nodes, dt " << dt << " s; inflated r = " << radius << " m, L = "
+              << length << " m (residual " << inflation_residual << "); slope read at xi = " << xi << "\n";
+
+  // 2. Load stages: ramp the tip load to T_target, hold until the slope is steady.
+  std::vector<double> targets = {0.1, 0.2, 0.3, 0.4};
+  for (int k = 0; k <= 14; ++k) targets.push_back(0.45 + 0.025 * k);
+  for (double T : {0.85, 0.9, 0.925, 0.95, 0.975, 1.0, 1.025, 1.05, 1.1}) targets.push_back(T);
+  std::vector<StagePoint> pts;
+  std::vector<std::vector<double>> profile_rows;
+  double collapse_T = NAN;
+  const long n_ramp = static_cast<long>(std::ceil(s.ramp_time / dt));
+  const long window = static_cast<long>(std::ceil(s.settle_window / dt));
+  for (double T_target : targets) {
+    const double load0 = load, load1 = T_target * mmax / length;
+    for (long k = 1; k <= n_ramp; ++k) {
+      load = load0 + (load1 - load0) * k / n_ramp;
+      sim.step();
+    }
+    StagePoint sp;
+    sp.T_target = T_target;
+    double prev = ring_tan_psi(meas_ring, sim.positions()) - tan0;
+    while (sp.hold < s.max_hold && !sim.non_finite()) {
+      run_for(window * dt);
+      sp.hold += window * dt;
+      const double now = ring_tan_psi(meas_ring, sim.positions()) - tan0;
+      if (std::abs(now - prev) <= s.settle_tol * std::abs(now)) {
+        sp.steady = true;
+        break;
+      }
+      prev = now;
+      if (std::abs(now) * slope_scale > s.runaway_slope) break;
+    }
+    sp.slope = slope_scale * (ring_tan_psi(meas_ring, sim.positions()) - tan0);
+    sp.T = moment_at(0.0) / mmax;
+    sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, sim.positions()) - tan0_inner);
+    if (sp.T < 1) {
+      sp.segment_exact = hinge::slope_at(sp.T, xi, nu_stress_criterion) - hinge::slope_at(sp.T, xi_inner, nu_stress_criterion);
+      sp.exact = hinge::slope_at(sp.T, xi, nu_stress_criterion);
+      sp.exact_strain = hinge::slope_at(sp.T, xi, nu);
+    }
+    // Along the tube: ring slope vs exact, and the flattening of the section against the
+    // elastic Brazier estimate of a pressurised membrane ring, zeta = F^2 (p r / E t) / 4
+    // (papers/hinge_law.md §8), with the exact local curvature F(T_local).
+    for (std::size_t k = 0; k < profile_rings.size(); ++k) {
+      const double zx = profile_z[k] / s.length, T_local = moment_at(profile_z[k]) / mmax;
+      const double F_local = T_local < 1 ? hinge::curvature(T_local, nu_stress_criterion) : NAN;
+      profile_rows.push_back({sp.T, profile_z[k] / s.radius, slope_scale * (ring_tan_psi(profile_rings[k], sim.positions()) - tan0_profile[k]),
+                              sp.T < 1 ? hinge::slope_at(sp.T, zx, nu_stress_criterion) : NAN, T_local,
+                              ring_flattening(profile_rings[k], sim.positions()) - flat0_profile[k],
+                              F_local * F_local * p * radius / (4 * E * t), sp.steady ? 1.0 : 0.0});
+    }
+    // Wrinkling in the interior (2 r from either end) against the local moment.
+    for (int e : mesh.element_groups.at("wall")) {
+      const auto& tri = mesh.triangles[e];
+      const double zc = (mesh.positions[tri[0]].z() + mesh.positions[tri[1]].z() + mesh.positions[tri[2]].z()) / 3;
+      if (zc < 2 * s.radius || zc > s.length - 2 * s.radius) continue;
+      const double local = moment_at(zc) / mmax;
+      sp.interior_max_T = std::max(sp.interior_max_T, local);
+      if (!sim.wrinkled(e)) continue;
+      ++sp.wrinkled;
+      if (!(local >= sp.wrinkled_min_T)) sp.wrinkled_min_T = local;
+    }
+    if (!ctx.quiet)
+      std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  segment/exact " << sp.segment / sp.segment_exact << "  wrinkled " << sp.wrinkled
+                << "  hold " << sp.hold << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
+    pts.push_back(sp);
+    if (!sp.steady || sim.non_finite()) {
+      collapse_T = sp.T;
+      break;
+    }
+  }
+
+  // 3. Criteria.
+  // Onset bracket: the last stage without interior wrinkles bounds it from below by its largest
+  // interior local T, the first stage with wrinkles from above by its smallest wrinkled local T.
+  double onset_lo = NAN, onset_hi = NAN;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    if (pts[k].wrinkled > 0) {
+      onset_hi = pts[k].wrinkled_min_T;
+      onset_lo = k > 0 ? pts[k - 1].interior_max_T : 0.0;
+      break;
+    }
+  const double onset_ref = hinge::onset_moment_ratio(nu_stress_criterion);
+  double worst = 0, worst_strain = 0, worst_elastic = 0, worst_segment = 0, highest_steady = 0;
+  std::vector<std::vector<double>> rows;
+  for (const auto& sp : pts) {
+    rows.push_back({sp.T, sp.slope, sp.exact, sp.exact_strain, sp.steady ? 1.0 : 0.0, static_cast<double>(sp.wrinkled),
+                    sp.segment, sp.segment_exact});
+    if (!sp.steady) continue;
+    highest_steady = std::max(highest_steady, sp.T_target);
+    if (sp.T > 0.9 + 1e-9) continue;
+    worst = std::max(worst, std::abs(sp.slope / sp.exact - 1));
+    worst_segment = std::max(worst_segment, std::abs(sp.segment / sp.segment_exact - 1));
+    if (sp.T < 0.45 + 1e-9) worst_elastic = std::max(worst_elastic, std::abs(sp.slope / sp.exact - 1));
+    worst_strain = std::max(worst_strain, std::abs(sp.slope / sp.exact_strain - 1));
+  }
+  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements", "segment", "segment_exact"}, rows);
+  write_csv(ctx.out_dir + "/cantilever_profile.csv",
+            {"T", "z_over_r", "slope", "slope_exact", "T_local", "flattening", "flattening_brazier_estimate", "steady"}, profile_rows);
+  std::vector<std::vector<double>> curve;
+  for (int k = 0; k <= 400; ++k) {
+    const double T = 0.995 * k / 400;
+    curve.push_back({T, hinge::slope_at(T, xi, nu_stress_criterion), hinge::tip_slope(T, nu_stress_criterion),
+                     hinge::slope_at(T, xi, nu)});
+  }
+  write_csv(ctx.out_dir + "/cantilever_exact.csv", {"T", "slope_xi", "tip_slope", "slope_xi_strain_criterion"}, curve);
+
+  r.data["solver"] = solver_label;
+  r.data["nodes"] = mesh.num_nodes();
+  r.data["dt_s"] = dt;
+  r.data["inflated_radius_m"] = radius;
+  r.data["inflated_length_m"] = length;
+  r.data["inflation_residual"] = inflation_residual;
+  r.data["xi_measured"] = xi;
+  r.data["onset_bracket"] = {onset_lo, onset_hi};
+  r.data["onset_strain_criterion"] = hinge::onset_moment_ratio(nu);
+  r.data["max_relative_slope_error_T_le_0.45"] = worst_elastic;
+  r.data["max_relative_slope_error_T_le_0.9"] = worst;
+  r.data["max_relative_slope_error_vs_strain_criterion_curve"] = worst_strain;
+  r.data["collapse_T"] = collapse_T;
+  r.data["xi_inner"] = xi_inner;
+  r.data["max_relative_segment_rotation_error_T_le_0.9"] = worst_segment;
+  r.data["highest_steady_target_T"] = highest_steady;
+  // The clamp zone at the last steady stage with T <= 0.9 (papers/hinge_law.md §8): excess ring
+  // slope over the exact one along the tube, and the section flattening beside its Brazier estimate.
+  for (std::size_t k = pts.size(); k-- > 0;)
+    if (pts[k].steady && pts[k].T <= 0.9 + 1e-9) {
+      nlohmann::json zone = {{"T", pts[k].T}};
+      for (std::size_t j = 0; j < profile_rings.size(); ++j) {
+        const std::vector<double>& row = profile_rows[k * profile_rings.size() + j];
+        zone["z_over_r"].push_back(row[1]);
+        zone["slope_minus_exact"].push_back(row[2] - row[3]);
+        zone["flattening"].push_back(row[5]);
+        zone["flattening_brazier_estimate"].push_back(row[6]);
+      }
+      zone["slope_minus_exact_at_xi"] = pts[k].slope - pts[k].exact;
+      r.data["clamp_zone"] = zone;
+      break;
+    }
+  r.data["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double onset_mid = 0.5 * (onset_lo + onset_hi);
+  r.at_most("wrinkling onset (bracket midpoint) vs stress-criterion 1/2: |T_on / 0.5 - 1|",
+            std::isfinite(onset_mid) ? std::abs(onset_mid / onset_ref - 1) : 1.0, 0.10);
+  r.at_most("onset bracket width (resolution of the measurement)", std::isfinite(onset_mid) ? onset_hi - onset_lo : 1.0, 0.05);
+  // Below the onset the tube is an elastic beam; the O(h) error of the faceted wall is 3.0 % at
+  // h = 2.5 mm and 1.6 % at h = 1.5 mm (README).
+  r.at_most("elastic range (T <= 0.45): max |Y'/Y'_exact - 1|", worst_elastic, 0.05);
+  // (Stage targets: the measured T of a stage is slightly lower, the deflected tip's lever arm
+  // being shorter than L.)
+  r.at_least("highest stage target T reaching equilibrium", highest_steady, 0.9);
+  r.at_most("clamped cantilever: max |Y'/Y'_exact - 1| over steady stages with T <= 0.9", worst, 0.10);
+  // The rotation between the ring 2 r from the base and the measuring ring, against the exact
+  // difference of Y'(xi): the same beam law without the clamp's own boundary layer.
+  r.at_most("interior segment (xi 0.2 .. 0.9): max |rotation / exact - 1| over steady stages with T <= 0.9",
+            worst_segment, 0.10);
+  r.at_most("collapse T (first stage without equilibrium)", std::isfinite(collapse_T) ? collapse_T : 2.0, 1.05);
+  // One figure with this solver's points and, when present, those of the other cantilever case.
+  std::vector<std::string> args = {ctx.out_dir + "/cantilever_exact.csv", std::to_string(xi), solver_label,
+                                   ctx.out_dir + "/cantilever_points.csv"};
+  for (const auto& [other, label] : {std::pair<std::string, std::string>{"cantilever_springmass", "spring-mass"},
+                                     {"cantilever_fem", "FE reference"}}) {
+    if (other == ctx.id) continue;
+    const std::string path = sibling_points(ctx, other);
+    if (!path.empty()) args.insert(args.end(), {label, path});
+  }
+  make_figure(r, ctx, "cantilever.py", args, ctx.id + ".png");
+  return r;
+}
+
+}  // namespace verification
