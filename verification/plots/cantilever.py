@@ -41,6 +41,10 @@ for k, (label, pts) in enumerate(solvers):
                  ms=4, mfc="none" if k else c, label=f"{label}: clamped cantilever Y'(ξ)" if rows is steady else None)
         ax2.plot(T, [a / b for a, b in zip(col(rows, "segment"), col(rows, "segment_exact"))], mark + "--", color=c,
                  ms=3, mfc="none", alpha=0.7, label=f"{label}: interior segment ξ 0.2 … 0.9" if rows is steady else None)
+if len(solvers) > 1:  # the solvers' spread, stage by stage
+    (la, a), (lb, b) = solvers[:2]
+    d = max(abs(float(p["slope"]) / float(q["slope"]) - 1) for p, q in zip(a, b))
+    ax2.text(0.98, 0.02, f"max |Y'({la}) / Y'({lb}) - 1| = {d:.1e}", transform=ax2.transAxes, ha="right", fontsize=7)
 ax.axhline(0.5, color="grey", lw=0.5)
 ax.set_xlim(0, 2.0)
 ax.set_ylim(0, 1.12)
