@@ -81,6 +81,7 @@ struct StagePoint {
   double wrinkled_min_T = NAN;  // smallest local T of a wrinkled interior wall element
   double interior_max_T = 0;    // largest local T of any interior wall element
   int wrinkled = 0;
+  double crease = 0;  // axial displacement of the first wall ring's compressed extreme since inflation [m]
   bool steady = false;
 };
 
@@ -175,6 +176,12 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   const double slope_scale = E * t / (p * length);  // Y' = slope_scale tan psi
   const double xi = z_meas / s.length;
   const double tan0 = ring_tan_psi(meas_ring, sim.positions());
+  // The first wall ring beside the clamp: its axial displacement shows the crease (§8).
+  double z_first = s.length;
+  for (const Vec3& q : mesh.positions)
+    if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > 1e-9) z_first = std::min(z_first, q.z());
+  const std::vector<int> first_wall_ring = springmass::tube_ring_nodes(mesh, z_first, 0.99 * s.radius);
+  const std::vector<double> x_inflated = sim.positions();
   const double tan0_inner = ring_tan_psi(inner_ring, sim.positions());
   std::vector<double> tan0_profile, flat0_profile;
   for (const auto& ring : profile_rings) {
@@ -218,6 +225,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     }
     sp.slope = slope_scale * (ring_tan_psi(meas_ring, sim.positions()) - tan0);
     sp.T = moment_at(0.0) / mmax;
+    for (int i : first_wall_ring) sp.crease = std::min(sp.crease, sim.positions()[3 * i + 2] - x_inflated[3 * i + 2]);
     sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, sim.positions()) - tan0_inner);
     if (sp.T < 1) {
       sp.segment_exact = hinge::slope_at(sp.T, xi, nu_stress_criterion) - hinge::slope_at(sp.T, xi_inner, nu_stress_criterion);
@@ -271,7 +279,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   std::vector<std::vector<double>> rows;
   for (const auto& sp : pts) {
     rows.push_back({sp.T, sp.slope, sp.exact, sp.exact_strain, sp.steady ? 1.0 : 0.0, static_cast<double>(sp.wrinkled),
-                    sp.segment, sp.segment_exact});
+                    sp.segment, sp.segment_exact, sp.crease});
     if (!sp.steady) continue;
     highest_steady = std::max(highest_steady, sp.T_target);
     if (sp.T > 0.9 + 1e-9) continue;
@@ -280,7 +288,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     if (sp.T < 0.45 + 1e-9) worst_elastic = std::max(worst_elastic, std::abs(sp.slope / sp.exact - 1));
     worst_strain = std::max(worst_strain, std::abs(sp.slope / sp.exact_strain - 1));
   }
-  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements", "segment", "segment_exact"}, rows);
+  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements", "segment", "segment_exact", "first_ring_min_axial_displacement_m"}, rows);
   write_csv(ctx.out_dir + "/cantilever_profile.csv",
             {"T", "z_over_r", "slope", "slope_exact", "T_local", "flattening", "flattening_brazier_estimate", "steady"}, profile_rows);
   std::vector<std::vector<double>> curve;
@@ -320,6 +328,8 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
         zone["flattening_brazier_estimate"].push_back(row[6]);
       }
       zone["slope_minus_exact_at_xi"] = pts[k].slope - pts[k].exact;
+      zone["first_ring_z_m"] = mesh.positions[first_wall_ring[0]].z();
+      zone["first_ring_min_axial_displacement_m"] = pts[k].crease;
       r.data["clamp_zone"] = zone;
       break;
     }
