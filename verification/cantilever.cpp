@@ -344,9 +344,11 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   // (Stage targets: the measured T of a stage is slightly lower, the deflected tip's lever arm
   // being shorter than L.)
   r.at_least("highest stage target T reaching equilibrium", highest_steady, 0.9);
+  // Fails at L/r = 10 (17.7 % at T = 0.9): the wrinkled wall creases at the rigid clamp, a rotation
+  // the plane-section law does not have (papers/hinge_law.md §8). Kept as the issue states it.
   r.at_most("clamped cantilever: max |Y'/Y'_exact - 1| over steady stages with T <= 0.9", worst, 0.10);
   // The rotation between the ring 2 r from the base and the measuring ring, against the exact
-  // difference of Y'(xi): the same beam law without the clamp's own boundary layer.
+  // difference of Y'(xi): the same beam law without the crease at the clamp.
   r.at_most("interior segment (xi 0.2 .. 0.9): max |rotation / exact - 1| over steady stages with T <= 0.9",
             worst_segment, 0.10);
   r.at_most("collapse T (first stage without equilibrium)", std::isfinite(collapse_T) ? collapse_T : 2.0, 1.05);
