@@ -21,6 +21,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)
 find_package(SUNDIALS REQUIRED)
 find_package(deal.II 9.4 REQUIRED HINTS /usr/share/cmake/deal.II)
+# OpenMPI (libopenmpi-dev, deal.II's MPI): mpirun for the distributed FE run (MPIEXEC_EXECUTABLE).
+find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)

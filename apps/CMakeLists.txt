@@ -1,5 +1,5 @@
 # The command-line program `inflate` and the scene driver it shares with verification/.
-add_library(inflate_driver STATIC scene.cpp run_driver.cpp fem_run.cpp gas_coupling.cpp gas_scene.cpp gas_driver.cpp mesh_builder.cpp)
+add_library(inflate_driver STATIC scene.cpp run_driver.cpp fem_run.cpp fem_mpi_run.cpp gas_coupling.cpp gas_scene.cpp gas_driver.cpp mesh_builder.cpp)
 target_include_directories(inflate_driver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(inflate_driver PUBLIC springmass fem_reference gas contact geometry nlohmann_json::nlohmann_json)
 
@@ -7,3 +7,7 @@ add_executable(inflate main.cpp)
 target_link_libraries(inflate PRIVATE inflate_driver verification CLI11::CLI11)
 target_compile_definitions(inflate_driver PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   INFLATE_PYTHON="${INFLATE_PYTHON}")
+
+# The distributed FE run, the worker that runs under mpirun (issue #6 item 4; case fem_mpi).
+add_executable(inflate_fem_mpi fem_mpi_main.cpp)
+target_link_libraries(inflate_fem_mpi PRIVATE inflate_driver CLI11::CLI11)

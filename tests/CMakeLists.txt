@@ -29,3 +29,14 @@ add_test(NAME cli_contract
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_contract PROPERTIES LABELS unit)
 endif()
+
+# The distributed FE solver on 2 MPI ranks (own main: MPI_Init before Boost.Test). As root,
+# OpenMPI needs --allow-run-as-root; --oversubscribe lets 2 ranks run beside other tests.
+add_executable(unit_fem_reference_mpi ${CMAKE_CURRENT_SOURCE_DIR}/fem_reference_mpi/test_distributed.cpp)
+target_link_libraries(unit_fem_reference_mpi PRIVATE fem_reference geometry Boost::unit_test_framework)
+target_compile_definitions(unit_fem_reference_mpi PRIVATE BOOST_TEST_DYN_LINK)
+target_include_directories(unit_fem_reference_mpi PRIVATE ${PROJECT_SOURCE_DIR})
+add_test(NAME unit_fem_reference_mpi
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --allow-run-as-root --oversubscribe
+          $<TARGET_FILE:unit_fem_reference_mpi> --log_level=test_suite --report_level=short)
+set_tests_properties(unit_fem_reference_mpi PROPERTIES LABELS unit PROCESSORS 2)

@@ -5,6 +5,10 @@ target_include_directories(verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(verification PUBLIC inflate_driver fem_reference gas nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
 target_compile_definitions(verification PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 INFLATE_PYTHON="${INFLATE_PYTHON}")
+# Case fem_mpi launches the distributed worker under mpirun.
+target_compile_definitions(verification PRIVATE INFLATE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                                                INFLATE_FEM_MPI_WORKER="$<TARGET_FILE:inflate_fem_mpi>")
+add_dependencies(verification inflate_fem_mpi)
 
 # Each case at CI resolution is a ctest under the label "verification".
 foreach(id hencky capped_cylinder timestep_stability
@@ -12,7 +16,7 @@ foreach(id hencky capped_cylinder timestep_stability
            contact_sheet_drop contact_momentum contact_no_intersection contact_stability_map
            gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber
            hinge_law zfold_tube curvefold_tube one_fold_tube
-           fem_cst_equivalence fem_hencky speed_accuracy_hencky fem_capped_cylinder fem_vs_springmass_tube)
+           fem_cst_equivalence fem_hencky speed_accuracy_hencky fem_capped_cylinder fem_vs_springmass_tube fem_mpi)
   add_test(NAME verify_${id}
            COMMAND inflate verify ${id} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
   set_tests_properties(verify_${id} PROPERTIES LABELS verification)

@@ -32,6 +32,7 @@ CaseResult fem_hencky_case(const CaseContext&);
 CaseResult speed_accuracy_hencky_case(const CaseContext&);
 CaseResult fem_capped_cylinder_case(const CaseContext&);
 CaseResult fem_vs_springmass_tube_case(const CaseContext&);
+CaseResult fem_mpi_case(const CaseContext&);
 
 const std::vector<CaseInfo>& all_cases() {
   static const std::vector<CaseInfo> cases = {
@@ -64,6 +65,7 @@ const std::vector<CaseInfo>& all_cases() {
       {"speed_accuracy_hencky", "error vs wall time: spring-mass explicit, FE explicit, FE static", speed_accuracy_hencky_case},
       {"fem_capped_cylinder", "FE static (Newton) closed cylinder under pressure vs p r / t and p r / 2t", fem_capped_cylinder_case},
       {"fem_vs_springmass_tube", "folded tube inflated with contact by both solvers: shapes node by node, volumes", fem_vs_springmass_tube_case},
+      {"fem_mpi", "FE explicit solver on 2 MPI ranks (fully distributed triangulation) = the serial run to 1e-10", fem_mpi_case},
   };
   return cases;
 }

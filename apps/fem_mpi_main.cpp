@@ -1,0 +1,54 @@
+// inflate_fem_mpi: the distributed FE run (issue #6 item 4), the worker that runs under mpirun:
+//   mpirun -np N inflate_fem_mpi SCENE -o DIR [--quiet]
+// (as root add --allow-run-as-root; --oversubscribe for more ranks than cores). Same scenes as
+// `inflate run SCENE --solver fem` (pressure-driven; no gas, contact or lids), outputs described
+// in apps/fem_mpi_run.hpp. Exit codes as inflate's: 0 success, 1 a failed run, 2 bad input.
+// Without mpirun it runs on one rank (MPI singleton).
+
+#include "apps/fem_mpi_run.hpp"
+#include "fem_reference/distributed_solver.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  fem_reference::MpiSession mpi(argc, argv);
+  const bool root = mpi.rank() == 0;
+  CLI::App app{"inflate_fem_mpi: the FE reference's explicit solver on the ranks of mpirun (fully distributed triangulation)"};
+  std::string scene_path, out_dir;
+  bool quiet = false;
+  app.add_option("scene", scene_path, "scene file (JSON), pressure-driven")->required();
+  app.add_option("-o,--output", out_dir, "output directory")->required();
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = root ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    const inflate_app::Scene scene = inflate_app::load_scene(scene_path);
+    const inflate_app::PreparedRun prepared = inflate_app::prepare_run(scene);  // validates before DIR exists
+    inflate_app::check_fem_mpi_scene(prepared);
+    inflate_app::RunOptions opt;
+    opt.quiet = quiet;
+    const auto result = inflate_app::run_fem_mpi(prepared, out_dir, opt);
+    if (!result.complete) {
+      if (root)
+        std::cerr << "inflate_fem_mpi: " << result.summary.value("message", std::string("run failed"))
+                  << "; outputs so far kept in " << out_dir << " (summary.json: complete = false)\n";
+      return 1;
+    }
+  } catch (const inflate_app::SceneError& e) {
+    if (root) std::cerr << "inflate_fem_mpi: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    if (root) std::cerr << "inflate_fem_mpi: bad input: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    if (root) std::cerr << "inflate_fem_mpi: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,435 @@
+// The deal.II side of distributed_solver.hpp: partition, fully distributed triangulation, the
+// ghosted vectors whose local storage is the rank's flat node array, the step, gathers and the
+// parallel VTU output.
+#include "fem_reference/distributed_solver.hpp"
+
+#include "fem_reference/membrane_fe.hpp"
+#include "fem_reference/pressure_load.hpp"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/partitioner.h>
+#include <deal.II/distributed/fully_distributed_tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_simplex_p.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_fe.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/grid/tria_description.h>
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace fem_reference {
+
+namespace {
+
+constexpr int dim = 2;
+constexpr int spacedim = 3;
+using Vec = dealii::LinearAlgebra::distributed::Vector<double>;
+
+double sum_all(double v, MPI_Comm comm) { return dealii::Utilities::MPI::sum(v, comm); }
+double max_all(double v, MPI_Comm comm) { return dealii::Utilities::MPI::max(v, comm); }
+
+}  // namespace
+
+struct MpiSession::Impl {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi;
+  Impl(int& argc, char**& argv) : mpi(argc, argv, 1) {}
+};
+MpiSession::MpiSession(int& argc, char**& argv) : impl_(std::make_unique<Impl>(argc, argv)) {}
+MpiSession::~MpiSession() = default;
+int MpiSession::rank() const { return static_cast<int>(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)); }
+int MpiSession::size() const { return static_cast<int>(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)); }
+
+struct DistributedExplicitSolver::Impl {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  int rank = 0, n_ranks = 1;
+  dealii::parallel::fullydistributed::Triangulation<dim, spacedim> tria{MPI_COMM_WORLD};
+  dealii::FESystem<dim, spacedim> fe{dealii::FE_SimplexP<dim, spacedim>(1), spacedim};
+  dealii::DoFHandler<dim, spacedim> dof_handler;
+  std::shared_ptr<const dealii::Utilities::MPI::Partitioner> partitioner;
+  // Local node l (owned nodes first, then ghosts) = entries 3l..3l+2 of every vector's storage.
+  Vec x, v, f, X, mass, inv_mass;
+  int n_owned_nodes = 0, n_local_nodes = 0, n_nodes = 0;
+  std::vector<int> local_to_global;              // local node -> mesh node
+  std::unordered_map<int, int> global_to_local;  // mesh node -> local node
+  std::vector<unsigned> cell_active_index;       // local cell k -> active_cell_index in tria
+  std::unique_ptr<MembraneFE> model;             // the owned cells, local node numbering
+  std::vector<std::pair<PressureLoad, double>> loads;  // owned loaded faces, local numbering
+  std::vector<std::array<int, 3>> cell_triangles;      // owned cells, mesh node triples
+  std::map<std::array<int, 3>, int> cell_by_sorted_nodes;
+  double dt = 0, alpha = 0, time = 0, dt_bound = 0;
+  long step = 0;
+  bool started = false, local_non_finite = false;
+  std::vector<std::pair<double, std::string>> pvd_records;
+
+  int owned_local(int node) const {  // local index of an owned node, or -1
+    const auto it = global_to_local.find(node);
+    return it != global_to_local.end() && it->second < n_owned_nodes ? it->second : -1;
+  }
+
+  // The forces of the owned cells and loaded faces at the local positions xv, summed on owners.
+  void assemble(const Vec& xv, Vec& out) const {
+    out = 0.0;
+    double* fp = out.begin();
+    const double* xp = xv.begin();
+    model->add_internal_forces(xp, fp);
+    for (const auto& [load, p] : loads)
+      if (p != 0) load.add_forces(p, xp, fp);
+    out.compress(dealii::VectorOperation::add);
+  }
+
+  // The owned entries of a vector as a full #nodes*3 array on every rank.
+  std::vector<double> gather(const Vec& vec) const {
+    std::vector<int> nodes(local_to_global.begin(), local_to_global.begin() + n_owned_nodes);
+    std::vector<double> vals(vec.begin(), vec.begin() + 3 * n_owned_nodes);
+    const std::vector<std::vector<int>> all_nodes = dealii::Utilities::MPI::all_gather(comm, nodes);
+    const std::vector<std::vector<double>> all_vals = dealii::Utilities::MPI::all_gather(comm, vals);
+    std::vector<double> out(3 * std::size_t(n_nodes), 0.0);
+    for (std::size_t r = 0; r < all_nodes.size(); ++r)
+      for (std::size_t k = 0; k < all_nodes[r].size(); ++k)
+        for (int c = 0; c < 3; ++c) out[3 * all_nodes[r][k] + c] = all_vals[r][3 * k + c];
+    return out;
+  }
+
+  void scatter(const std::vector<double>& full, Vec& vec) const {  // owned and ghost entries
+    double* p = vec.begin();
+    for (int l = 0; l < n_local_nodes; ++l)
+      for (int c = 0; c < 3; ++c) p[3 * l + c] = full[3 * std::size_t(local_to_global[l]) + c];
+  }
+};
+
+DistributedExplicitSolver::DistributedExplicitSolver(const geometry::Mesh& mesh, const springmass::Material& material,
+                                                     springmass::Wrinkling wrinkling, const std::vector<double>& x0,
+                                                     double dt, double damping_alpha)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& d = *impl_;
+  d.rank = static_cast<int>(dealii::Utilities::MPI::this_mpi_process(d.comm));
+  d.n_ranks = static_cast<int>(dealii::Utilities::MPI::n_mpi_processes(d.comm));
+  d.n_nodes = mesh.num_nodes();
+  d.dt = dt;
+  d.alpha = damping_alpha;
+  if (static_cast<int>(x0.size()) != 3 * d.n_nodes)
+    throw std::invalid_argument("DistributedExplicitSolver: x0 has " + std::to_string(x0.size()) +
+                                " entries, expected " + std::to_string(3 * d.n_nodes));
+  if (!(dt > 0)) throw std::invalid_argument("dt: must be > 0");
+  if (!(damping_alpha >= 0)) throw std::invalid_argument("damping alpha: must be >= 0");
+  // The checks of MembraneFE on the whole mesh (same data, so every rank throws alike).
+  springmass::validate(material);
+  if (mesh.num_triangles() == 0) throw std::invalid_argument("DistributedExplicitSolver: mesh has no triangles");
+  std::vector<bool> used(d.n_nodes, false);
+  for (const auto& t : mesh.triangles)
+    for (int v : t) {
+      if (v < 0 || v >= d.n_nodes) throw std::invalid_argument("DistributedExplicitSolver: node index out of range");
+      used[v] = true;
+    }
+  if (std::find(used.begin(), used.end(), false) != used.end())
+    throw std::invalid_argument("DistributedExplicitSolver: a node is used by no triangle");
+  {  // every rank must hold the same mesh (each builds it, e.g. through gmsh)
+    double sum = 0;
+    for (int i = 0; i < d.n_nodes; ++i)
+      sum += (i + 1.0) * (mesh.positions[i][0] + 2 * mesh.positions[i][1] + 3 * mesh.positions[i][2]);
+    for (int t = 0; t < mesh.num_triangles(); ++t)
+      sum += (t + 1.0) * (mesh.triangles[t][0] + 3.0 * mesh.triangles[t][1] + 7.0 * mesh.triangles[t][2]);
+    if (max_all(sum, d.comm) != -max_all(-sum, d.comm))
+      throw std::invalid_argument("DistributedExplicitSolver: the ranks were given different meshes");
+  }
+
+  std::vector<std::array<int, 3>> local_cells;
+  try {
+    {  // serial triangulation (vertex i = node i, cell c = triangle c), METIS partition, description
+      std::vector<dealii::Point<spacedim>> vertices(d.n_nodes);
+      for (int i = 0; i < d.n_nodes; ++i)
+        vertices[i] = dealii::Point<spacedim>(mesh.positions[i][0], mesh.positions[i][1], mesh.positions[i][2]);
+      std::vector<dealii::CellData<dim>> cell_data(mesh.num_triangles(), dealii::CellData<dim>(3));
+      for (int t = 0; t < mesh.num_triangles(); ++t)
+        for (int k = 0; k < 3; ++k) cell_data[t].vertices[k] = mesh.triangles[t][k];
+      dealii::Triangulation<dim, spacedim> serial;
+      serial.create_triangulation(vertices, cell_data, dealii::SubCellData());
+      dealii::GridTools::partition_triangulation(d.n_ranks, serial);
+      const auto description =
+          dealii::TriangulationDescription::Utilities::create_description_from_triangulation(serial, d.comm);
+      d.tria.create_triangulation(description);
+    }
+    d.dof_handler.reinit(d.tria);
+    d.dof_handler.distribute_dofs(d.fe);
+    const dealii::IndexSet owned = d.dof_handler.locally_owned_dofs();
+    const dealii::IndexSet active = dealii::DoFTools::extract_locally_active_dofs(d.dof_handler);
+    d.partitioner = std::make_shared<dealii::Utilities::MPI::Partitioner>(owned, active, d.comm);
+    if (owned.n_elements() % 3 != 0 || d.partitioner->n_ghost_indices() % 3 != 0)
+      throw std::runtime_error("DoF ranges are not whole nodes");
+    d.n_owned_nodes = static_cast<int>(owned.n_elements() / 3);
+    d.n_local_nodes = d.n_owned_nodes + static_cast<int>(d.partitioner->n_ghost_indices() / 3);
+    d.local_to_global.assign(d.n_local_nodes, -1);
+    std::vector<dealii::types::global_dof_index> dofs(d.fe.n_dofs_per_cell());
+    for (const auto& cell : d.dof_handler.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      const auto t = static_cast<int>(cell->id().get_coarse_cell_id());  // = triangle index
+      if (t < 0 || t >= mesh.num_triangles()) throw std::runtime_error("coarse cell id is no triangle");
+      cell->get_dof_indices(dofs);
+      std::array<int, 3> local{};
+      for (unsigned a = 0; a < 3; ++a) {
+        const int node = mesh.triangles[t][a];
+        const dealii::Point<spacedim>& p = cell->vertex(a);
+        if (p[0] != mesh.positions[node][0] || p[1] != mesh.positions[node][1] || p[2] != mesh.positions[node][2])
+          throw std::runtime_error("cell vertex order differs from the triangle's");
+        const auto g0 = dofs[d.fe.component_to_system_index(0, a)];
+        for (unsigned c = 1; c < 3; ++c)
+          if (dofs[d.fe.component_to_system_index(c, a)] != g0 + c)
+            throw std::runtime_error("the DoFs of a vertex are not consecutive");
+        const unsigned li = d.partitioner->global_to_local(g0);
+        if (li % 3 != 0) throw std::runtime_error("vertex DoFs do not start a node triple");
+        const int l = static_cast<int>(li / 3);
+        if (d.local_to_global[l] >= 0 && d.local_to_global[l] != node) throw std::runtime_error("two nodes share DoFs");
+        d.local_to_global[l] = node;
+        d.global_to_local[node] = l;
+        local[a] = l;
+      }
+      local_cells.push_back(local);
+      d.cell_triangles.push_back(mesh.triangles[t]);
+      d.cell_active_index.push_back(cell->active_cell_index());
+      std::array<int, 3> key = mesh.triangles[t];
+      std::sort(key.begin(), key.end());
+      d.cell_by_sorted_nodes[key] = static_cast<int>(local_cells.size()) - 1;
+    }
+    for (int l = 0; l < d.n_local_nodes; ++l)
+      if (d.local_to_global[l] < 0) throw std::runtime_error("a locally active DoF lies on no owned cell");
+  } catch (const dealii::ExceptionBase& e) {
+    throw std::runtime_error(std::string("DistributedExplicitSolver: deal.II: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("DistributedExplicitSolver: ") + e.what());
+  }
+
+  // The rank's model: its owned cells on their local nodes.
+  geometry::Mesh sub;
+  sub.positions.resize(d.n_local_nodes);
+  for (int l = 0; l < d.n_local_nodes; ++l) sub.positions[l] = mesh.positions[d.local_to_global[l]];
+  sub.triangles = local_cells;
+  if (dealii::Utilities::MPI::min(static_cast<int>(sub.triangles.size()), d.comm) == 0)
+    throw std::runtime_error("DistributedExplicitSolver: a rank owns no cell (more ranks than the mesh allows)");
+  d.model = std::make_unique<MembraneFE>(sub, material, wrinkling);
+  d.dt_bound = -max_all(-d.model->stable_time_step(), d.comm);
+
+  for (Vec* vec : {&d.x, &d.v, &d.f, &d.X, &d.mass, &d.inv_mass}) vec->reinit(d.partitioner);
+  d.scatter(x0, d.x);
+  {
+    std::vector<double> ref(3 * std::size_t(d.n_nodes));
+    for (int i = 0; i < d.n_nodes; ++i)
+      for (int c = 0; c < 3; ++c) ref[3 * i + c] = mesh.positions[i][c];
+    d.scatter(ref, d.X);
+  }
+  const std::vector<double>& m_local = d.model->lumped_masses();  // partial row sums of this rank
+  for (int l = 0; l < d.n_local_nodes; ++l)
+    for (int c = 0; c < 3; ++c) d.mass.local_element(3 * l + c) = m_local[l];
+  d.mass.compress(dealii::VectorOperation::add);
+  for (int i = 0; i < 3 * d.n_owned_nodes; ++i) d.inv_mass.local_element(i) = 1.0 / d.mass.local_element(i);
+}
+
+DistributedExplicitSolver::~DistributedExplicitSolver() = default;
+
+void DistributedExplicitSolver::fix_dof(int node, int component) {
+  const int l = impl_->owned_local(node);
+  if (l >= 0) impl_->inv_mass.local_element(3 * l + component) = 0.0;
+}
+
+void DistributedExplicitSolver::add_node_mass(int node, double m) {
+  if (impl_->started) throw std::logic_error("DistributedExplicitSolver::add_node_mass: the run has started");
+  if (!(m >= 0)) throw std::invalid_argument("DistributedExplicitSolver::add_node_mass: mass must be >= 0");
+  const int l = impl_->owned_local(node);
+  if (l < 0) return;
+  for (int c = 0; c < 3; ++c) {
+    double& im = impl_->inv_mass.local_element(3 * l + c);
+    if (im != 0) im = 1.0 / (1.0 / im + m);
+  }
+}
+
+int DistributedExplicitSolver::add_pressure(const std::vector<std::array<int, 3>>& faces, double p) {
+  Impl& d = *impl_;
+  std::vector<std::array<int, 3>> mine;
+  for (const auto& face : faces) {
+    std::array<int, 3> key = face;
+    std::sort(key.begin(), key.end());
+    if (!d.cell_by_sorted_nodes.count(key)) continue;
+    mine.push_back({d.global_to_local.at(face[0]), d.global_to_local.at(face[1]), d.global_to_local.at(face[2])});
+  }
+  const double found = sum_all(static_cast<double>(mine.size()), d.comm);
+  if (found != static_cast<double>(faces.size()))
+    throw std::invalid_argument("DistributedExplicitSolver::add_pressure: " +
+                                std::to_string(faces.size() - static_cast<std::size_t>(found)) + " of " +
+                                std::to_string(faces.size()) +
+                                " loaded faces are no mesh triangles (lids are not supported distributed)");
+  d.loads.emplace_back(PressureLoad(std::move(mine)), p);
+  return static_cast<int>(d.loads.size()) - 1;
+}
+
+void DistributedExplicitSolver::set_gauge_pressure(int k, double p) { impl_->loads.at(k).second = p; }
+
+void DistributedExplicitSolver::set_dt(double dt) {
+  if (impl_->started) throw std::logic_error("DistributedExplicitSolver::set_dt: the run has started");
+  if (!(dt > 0)) throw std::invalid_argument("dt: must be > 0");
+  impl_->dt = dt;
+}
+
+void DistributedExplicitSolver::step() {
+  Impl& d = *impl_;
+  d.assemble(d.x, d.f);
+  const int n = 3 * d.n_owned_nodes;
+  double *x = d.x.begin(), *v = d.v.begin();
+  const double *f = d.f.begin(), *inv_m = d.inv_mass.begin();
+  if (!d.started) {  // corrected Eq 12, as ExplicitSolver
+    for (int i = 0; i < n; ++i) v[i] = -0.5 * d.dt * f[i] * inv_m[i];
+    d.started = true;
+  }
+  const double beta = 0.5 * d.alpha * d.dt;
+  const double keep = (1 - beta) / (1 + beta), gain = d.dt / (1 + beta);
+  for (int i = 0; i < n; ++i) {
+    const double im = inv_m[i];
+    v[i] = im == 0 ? 0.0 : keep * v[i] + gain * f[i] * im;  // Eq 11
+    x[i] += d.dt * v[i];
+  }
+  d.x.update_ghost_values();
+  if (n > 0 && (!std::isfinite(x[0]) || !std::isfinite(v[n - 1]))) d.local_non_finite = true;
+  d.time += d.dt;
+  ++d.step;
+}
+
+double DistributedExplicitSolver::time() const { return impl_->time; }
+long DistributedExplicitSolver::steps_taken() const { return impl_->step; }
+double DistributedExplicitSolver::dt() const { return impl_->dt; }
+double DistributedExplicitSolver::stable_time_step() const { return impl_->dt_bound; }
+
+std::vector<double> DistributedExplicitSolver::positions() const { return impl_->gather(impl_->x); }
+std::vector<double> DistributedExplicitSolver::half_step_velocity() const { return impl_->gather(impl_->v); }
+
+std::vector<double> DistributedExplicitSolver::lumped_masses() const {
+  const std::vector<double> m3 = impl_->gather(impl_->mass);
+  std::vector<double> m(impl_->n_nodes);
+  for (int i = 0; i < impl_->n_nodes; ++i) m[i] = m3[3 * i];
+  return m;
+}
+
+std::vector<double> DistributedExplicitSolver::forces(const std::vector<double>& x) const {
+  const Impl& d = *impl_;
+  if (static_cast<int>(x.size()) != 3 * d.n_nodes) throw std::invalid_argument("forces: x has the wrong size");
+  Vec xv(d.partitioner), fv(d.partitioner);
+  d.scatter(x, xv);
+  d.assemble(xv, fv);
+  return d.gather(fv);
+}
+
+double DistributedExplicitSolver::volume(int k) const {
+  return sum_all(impl_->loads.at(k).first.volume(impl_->x.begin()), impl_->comm);
+}
+
+double DistributedExplicitSolver::strain_energy() const {
+  return sum_all(impl_->model->strain_energy(impl_->x.begin()), impl_->comm);
+}
+
+double DistributedExplicitSolver::kinetic_energy() const {
+  const Impl& d = *impl_;
+  double e = 0;
+  for (int i = 0; i < 3 * d.n_owned_nodes; ++i) e += 0.5 * d.mass.local_element(i) * d.v.local_element(i) * d.v.local_element(i);
+  return sum_all(e, d.comm);
+}
+
+double DistributedExplicitSolver::max_speed() const {
+  const Impl& d = *impl_;
+  double v2 = 0;
+  for (int l = 0; l < d.n_owned_nodes; ++l) {
+    double s = 0;
+    for (int c = 0; c < 3; ++c) s += d.v.local_element(3 * l + c) * d.v.local_element(3 * l + c);
+    v2 = std::max(v2, s);
+  }
+  return std::sqrt(max_all(v2, d.comm));
+}
+
+double DistributedExplicitSolver::max_displacement() const {
+  const Impl& d = *impl_;
+  double u2 = 0, finite = 0;
+  for (int l = 0; l < d.n_owned_nodes; ++l) {
+    double s = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double u = d.x.local_element(3 * l + c) - d.X.local_element(3 * l + c);
+      s += u * u;
+      finite += u;
+    }
+    u2 = std::max(u2, s);
+  }
+  // a NaN would be lost by max: report it as NaN on every rank
+  if (sum_all(std::isfinite(finite) ? 0.0 : 1.0, d.comm) > 0) return std::nan("");
+  return std::sqrt(max_all(u2, d.comm));
+}
+
+bool DistributedExplicitSolver::non_finite() const {
+  return sum_all(impl_->local_non_finite ? 1.0 : 0.0, impl_->comm) > 0;
+}
+
+int DistributedExplicitSolver::rank() const { return impl_->rank; }
+int DistributedExplicitSolver::n_ranks() const { return impl_->n_ranks; }
+
+std::vector<int> DistributedExplicitSolver::cells_per_rank() const {
+  return dealii::Utilities::MPI::all_gather(impl_->comm, static_cast<int>(impl_->cell_triangles.size()));
+}
+
+void DistributedExplicitSolver::write_state(const std::string& dir) {
+  Impl& d = *impl_;
+  namespace fs = std::filesystem;
+  if (d.rank == 0) fs::create_directories(fs::path(dir) / "states");
+  MPI_Barrier(d.comm);
+  Vec u(d.partitioner), vel(d.partitioner);
+  for (int i = 0; i < 3 * d.n_owned_nodes; ++i) {
+    u.local_element(i) = d.x.local_element(i) - d.X.local_element(i);
+    vel.local_element(i) = d.v.local_element(i);
+  }
+  u.update_ghost_values();
+  vel.update_ghost_values();
+  const unsigned n_cells = d.tria.n_active_cells();
+  dealii::Vector<float> rank_id(n_cells), wrinkle(n_cells);
+  dealii::Vector<double> s1(n_cells), s2(n_cells);
+  const double* xp = d.x.begin();
+  for (std::size_t k = 0; k < d.cell_active_index.size(); ++k) {
+    int state = 0;
+    const std::array<double, 3> S = d.model->element_stress(xp, static_cast<int>(k), &state);
+    const double mean = 0.5 * (S[0] + S[1]), r = std::hypot(0.5 * (S[0] - S[1]), S[2]);
+    const unsigned i = d.cell_active_index[k];
+    rank_id[i] = static_cast<float>(d.rank);
+    wrinkle[i] = static_cast<float>(state);
+    s1[i] = mean + r;
+    s2[i] = mean - r;
+  }
+  dealii::DataOut<dim, spacedim> out;
+  out.attach_dof_handler(d.dof_handler);
+  const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> vector3(
+      3, dealii::DataComponentInterpretation::component_is_part_of_vector);
+  out.add_data_vector(u, std::vector<std::string>(3, "displacement"), dealii::DataOut<dim, spacedim>::type_dof_data, vector3);
+  out.add_data_vector(vel, std::vector<std::string>(3, "velocity"), dealii::DataOut<dim, spacedim>::type_dof_data, vector3);
+  out.add_data_vector(rank_id, "rank", dealii::DataOut<dim, spacedim>::type_cell_data);
+  out.add_data_vector(wrinkle, "wrinkle_state", dealii::DataOut<dim, spacedim>::type_cell_data);
+  out.add_data_vector(s1, "principal_stress_1", dealii::DataOut<dim, spacedim>::type_cell_data);
+  out.add_data_vector(s2, "principal_stress_2", dealii::DataOut<dim, spacedim>::type_cell_data);
+  const dealii::MappingFE<dim, spacedim> mapping(dealii::FE_SimplexP<dim, spacedim>(1));
+  out.build_patches(mapping);
+  const std::string pvtu = out.write_vtu_with_pvtu_record(
+      (fs::path(dir) / "states").string() + "/", "state", static_cast<unsigned>(d.pvd_records.size()), d.comm, 4);
+  d.pvd_records.emplace_back(d.time, "states/" + fs::path(pvtu).filename().string());
+  if (d.rank == 0) {
+    std::ofstream pvd(fs::path(dir) / "series.pvd");
+    dealii::DataOutBase::write_pvd_record(pvd, d.pvd_records);
+  }
+}
+
+}  // namespace fem_reference
