@@ -25,6 +25,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -82,15 +83,23 @@ struct DistributedExplicitSolver::Impl {
     return it != global_to_local.end() && it->second < n_owned_nodes ? it->second : -1;
   }
 
+  // Wall time inside step(): the local force loop and the exchange (compress + ghost update) [s].
+  mutable double kernel_time = 0, exchange_time = 0;
+
   // The forces of the owned cells and loaded faces at the local positions xv, summed on owners.
   void assemble(const Vec& xv, Vec& out) const {
+    using clock = std::chrono::steady_clock;
+    const auto t0 = clock::now();
     out = 0.0;
     double* fp = out.begin();
     const double* xp = xv.begin();
     model->add_internal_forces(xp, fp);
     for (const auto& [load, p] : loads)
       if (p != 0) load.add_forces(p, xp, fp);
+    const auto t1 = clock::now();
     out.compress(dealii::VectorOperation::add);
+    kernel_time += std::chrono::duration<double>(t1 - t0).count();
+    exchange_time += std::chrono::duration<double>(clock::now() - t1).count();
   }
 
   // The owned entries of a vector as a full #nodes*3 array on every rank.
@@ -301,7 +310,9 @@ void DistributedExplicitSolver::step() {
     v[i] = im == 0 ? 0.0 : keep * v[i] + gain * f[i] * im;  // Eq 11
     x[i] += d.dt * v[i];
   }
+  const auto t0 = std::chrono::steady_clock::now();
   d.x.update_ghost_values();
+  d.exchange_time += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (n > 0 && (!std::isfinite(x[0]) || !std::isfinite(v[n - 1]))) d.local_non_finite = true;
   d.time += d.dt;
   ++d.step;
@@ -376,6 +387,10 @@ double DistributedExplicitSolver::max_displacement() const {
 
 bool DistributedExplicitSolver::non_finite() const {
   return sum_all(impl_->local_non_finite ? 1.0 : 0.0, impl_->comm) > 0;
+}
+
+std::array<double, 2> DistributedExplicitSolver::step_timings() const {
+  return {max_all(impl_->kernel_time, impl_->comm), max_all(impl_->exchange_time, impl_->comm)};
 }
 
 int DistributedExplicitSolver::rank() const { return impl_->rank; }

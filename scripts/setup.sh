@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake ccache pkg-config
-  libeigen3-dev libgsl-dev libsundials-dev libdeal.ii-dev libgmsh-dev gmsh
+  libeigen3-dev libgsl-dev libsundials-dev libdeal.ii-dev libopenmpi-dev openmpi-bin libgmsh-dev gmsh
   libboost-test-dev nlohmann-json3-dev libcli11-dev libdxflib-dev libcgal-dev libbenchmark-dev
   python3 python3-numpy python3-matplotlib python3-meshio python3-ezdxf
 )
