@@ -25,7 +25,7 @@ inflate_unit_test(apps inflate_driver)
 if(TARGET inflate)
 # Command-line contract (exit codes, messages, outputs read back by independent readers).
 add_test(NAME cli_contract
-  COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate> PYTHON=${INFLATE_PYTHON}
+  COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate> INFLATE_FEM_MPI=$<TARGET_FILE:inflate_fem_mpi> PYTHON=${INFLATE_PYTHON}
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_contract PROPERTIES LABELS unit)
 endif()

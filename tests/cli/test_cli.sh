@@ -172,10 +172,25 @@ import json; s = json.load(open('$work/out_fem/summary.json')); assert s['solver
 rc=$?
 if [ $rc -eq 2 ] && grep -q "fem_gas.json: drives.hinges: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "--solver fem with a driven hinge: rc=$rc $(cat "$work/fem_gas.err")"; fi
 
+# The distributed FE worker (INFLATE_FEM_MPI) without mpirun: one rank (MPI singleton), the
+# parallel output record; a gas scene is refused with exit 2 naming gas, before any output.
+if [ -n "${INFLATE_FEM_MPI:-}" ]; then
+  "$INFLATE_FEM_MPI" "$here/scenes/base.json" -o "$work/out_mpi" --quiet 2>"$work/mpi.err"
+  rc=$?
+  if [ $rc -eq 0 ] && [ -s "$work/out_mpi/series.pvd" ] && [ -s "$work/out_mpi/states/state_0000.pvtu" ] \
+     && [ -s "$work/out_mpi/states/state_0000.0.vtu" ] && [ -s "$work/out_mpi/positions.csv" ] && "$PYTHON" -c "
+import json; s = json.load(open('$work/out_mpi/summary.json')); assert s['solver'] == 'fem_mpi' and s['complete'] is True and s['ranks'] == 1, s
+"; then ok; else bad "inflate_fem_mpi on one rank: rc=$rc $(cat "$work/mpi.err")"; fi
+  "$INFLATE_FEM_MPI" "$here/../../scenes/one_fold_tube.json" -o "$work/out_mpi_gas" --quiet 2>"$work/mpi_gas.err"
+  rc=$?
+  if [ $rc -eq 2 ] && grep -q "one_fold_tube.json: gas: " "$work/mpi_gas.err" && [ ! -e "$work/out_mpi_gas" ]; then ok; else bad "inflate_fem_mpi with a gas scene: rc=$rc $(cat "$work/mpi_gas.err")"; fi
+  if "$INFLATE_FEM_MPI" --help >/dev/null; then ok; else bad "inflate_fem_mpi --help"; fi
+fi
+
 # Help and the case list.
 if "$INFLATE" --help >/dev/null && "$INFLATE" run --help >/dev/null && "$INFLATE" verify --help >/dev/null; then ok; else bad "--help"; fi
 list=$("$INFLATE" verify --list)
-for id in hencky capped_cylinder timestep_stability; do
+for id in hencky capped_cylinder timestep_stability fem_mpi; do
   if echo "$list" | grep -q "^$id"; then ok; else bad "verify --list lacks $id"; fi
 done
 "$INFLATE" verify no_such_case -o "$work/v" --quiet 2>"$work/v.err"
