@@ -1,5 +1,7 @@
 #include "apps/fem_mpi_run.hpp"
 
+#include "apps/fem_run.hpp"
+
 #include "fem_reference/distributed_solver.hpp"
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 
 namespace inflate_app {
 
@@ -41,13 +42,7 @@ FemMpiRunResult run_fem_mpi(const PreparedRun& run, const std::string& dir_name,
   auto ex = std::make_unique<fem_reference::DistributedExplicitSolver>(
       run.mesh, sc.membrane.material, sc.membrane.wrinkling, x0, dt_scene > 0 ? dt_scene : 1.0, sc.damping_alpha);
   const double bound = ex->stable_time_step();
-  const double dt = dt_scene > 0 ? dt_scene : sc.time.dt_safety * bound;
-  if (dt > bound && !sc.time.allow_unstable_dt) {
-    std::ostringstream m;
-    m << std::setprecision(4) << dt << " s exceeds the FE stable bound " << bound
-      << " s (element eigenvalue bound with the row-sum mass); lower it or set time.allow_unstable_dt to true";
-    throw SceneError(sc.file, "time.dt", m.str());
-  }
+  const double dt = fem_time_step(run, bound);  // the rule and the check of --solver fem
   ex->set_dt(dt);
   const double setup_time = std::chrono::duration<double>(clock::now() - wall0).count();
   for (const PointMassSpec& pm : sc.point_masses) {

@@ -72,13 +72,19 @@ void check_fem_scene(const PreparedRun& run) {
   if (sc.membrane.strain != springmass::StrainMeasure::green)
     throw SceneError(sc.file, "membrane.strain", "--solver fem is the StVK (Green strain) membrane: use \"green\"");
   const fem_reference::MembraneFE fe(run.mesh, sc.membrane.material, sc.membrane.wrinkling);
-  const double dt = fem_dt(run, fe.stable_time_step());
-  if (dt > fe.stable_time_step() && !sc.time.allow_unstable_dt) {
+  fem_time_step(run, fe.stable_time_step());
+}
+
+double fem_time_step(const PreparedRun& run, double bound) {
+  const Scene& sc = run.scene;
+  const double dt = fem_dt(run, bound);
+  if (dt > bound && !sc.time.allow_unstable_dt) {
     std::ostringstream m;
-    m << std::setprecision(4) << dt << " s exceeds the FE stable bound " << fe.stable_time_step()
+    m << std::setprecision(4) << dt << " s exceeds the FE stable bound " << bound
       << " s (element eigenvalue bound with the row-sum mass); lower it or set time.allow_unstable_dt to true";
     throw SceneError(sc.file, "time.dt", m.str());
   }
+  return dt;
 }
 
 FemRunResult run_fem(const PreparedRun& run, const std::string& dir_name, const RunOptions& options) {

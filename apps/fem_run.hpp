@@ -18,6 +18,9 @@ namespace inflate_app {
 // Throws SceneError (exit 2) if the scene needs what the FE solver does not have, or if the time
 // step exceeds the FE stable bound; call before anything is written.
 void check_fem_scene(const PreparedRun& run);
+// The FE step: the scene's time.dt, or dt_safety x bound (the FE element eigenvalue bound [s]);
+// throws SceneError (time.dt) if it exceeds the bound without time.allow_unstable_dt.
+double fem_time_step(const PreparedRun& run, double bound);
 
 struct FemRunResult {
   bool complete = false;
