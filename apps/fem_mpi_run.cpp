@@ -135,9 +135,10 @@ FemMpiRunResult run_fem_mpi(const PreparedRun& run, const std::string& dir_name,
   summary["setup_wall_time_s"] = setup_time;
   summary["step_wall_time_s"] = step_time;  // rank 0's time inside step() (force assembly, exchange, update)
   summary["steps_per_s"] = step_time > 0 ? ex->steps_taken() / step_time : 0.0;
-  const std::array<double, 2> split = ex->step_timings();
+  const std::array<double, 3> split = ex->step_timings();
   summary["step_force_loop_wall_time_s"] = split[0];  // max over ranks
   summary["step_exchange_wall_time_s"] = split[1];    // max over ranks (includes waiting)
+  summary["step_force_loop_cpu_time_s"] = split[2];   // max over ranks
   summary["wall_time_s"] = std::chrono::duration<double>(clock::now() - wall0).count();
   summary["states_written"] = states;
   summary["strain_energy"] = ex->strain_energy();

@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -85,11 +86,13 @@ struct DistributedExplicitSolver::Impl {
 
   // Wall time inside step(): the local force loop and the exchange (compress + ghost update) [s].
   mutable double kernel_time = 0, exchange_time = 0;
+  mutable double kernel_cpu_time = 0;  // CPU time of the force loop [s] (the work, also on a busy machine)
 
   // The forces of the owned cells and loaded faces at the local positions xv, summed on owners.
   void assemble(const Vec& xv, Vec& out) const {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
+    const std::clock_t c0 = std::clock();
     out = 0.0;
     double* fp = out.begin();
     const double* xp = xv.begin();
@@ -97,6 +100,7 @@ struct DistributedExplicitSolver::Impl {
     for (const auto& [load, p] : loads)
       if (p != 0) load.add_forces(p, xp, fp);
     const auto t1 = clock::now();
+    kernel_cpu_time += double(std::clock() - c0) / CLOCKS_PER_SEC;
     out.compress(dealii::VectorOperation::add);
     kernel_time += std::chrono::duration<double>(t1 - t0).count();
     exchange_time += std::chrono::duration<double>(clock::now() - t1).count();
@@ -389,8 +393,9 @@ bool DistributedExplicitSolver::non_finite() const {
   return sum_all(impl_->local_non_finite ? 1.0 : 0.0, impl_->comm) > 0;
 }
 
-std::array<double, 2> DistributedExplicitSolver::step_timings() const {
-  return {max_all(impl_->kernel_time, impl_->comm), max_all(impl_->exchange_time, impl_->comm)};
+std::array<double, 3> DistributedExplicitSolver::step_timings() const {
+  return {max_all(impl_->kernel_time, impl_->comm), max_all(impl_->exchange_time, impl_->comm),
+          max_all(impl_->kernel_cpu_time, impl_->comm)};
 }
 
 int DistributedExplicitSolver::rank() const { return impl_->rank; }

@@ -96,9 +96,10 @@ class DistributedExplicitSolver {
   int rank() const;
   int n_ranks() const;
   std::vector<int> cells_per_rank() const;  // locally owned cells of every rank
-  // Wall time spent in step() so far, max over the ranks: {local force loops (cells and pressure
-  // faces), exchange (compress + ghost update, including waiting for the other ranks)} [s].
-  std::array<double, 2> step_timings() const;
+  // Time spent in step() so far, max over the ranks: {wall time of the local force loops (cells
+  // and pressure faces), wall time of the exchange (compress + ghost update, including waiting
+  // for the other ranks), CPU time of the force loops (the work, independent of machine load)} [s].
+  std::array<double, 3> step_timings() const;
 
   // Writes DIR/states/state_NNNN.<rank>.vtu and state_NNNN.pvtu (DataOut on the reference
   // configuration; point data: displacement, velocity; cell data: rank, wrinkle_state, principal
