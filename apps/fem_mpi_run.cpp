@@ -23,7 +23,7 @@ void check_fem_mpi_scene(const PreparedRun& run) {
   if (sc.has_contact) throw SceneError(sc.file, "contact", "the distributed FE run has no self-contact");
   if (!run.pressure_lids.empty()) throw SceneError(sc.file, "mesh.closures", "the distributed FE run has no lids");
   for (const HingeSpec& h : sc.hinges)
-    if (h.drive) throw SceneError(sc.file, "drives.hinges", "the FE runs apply no hinge moments (set drive to false)");
+    if (h.drive) throw SceneError(sc.file, "drives.hinges", "inflate_fem_mpi applies no hinge moments (set drive to false, or use inflate run --solver fem)");
   if (sc.membrane.strain != springmass::StrainMeasure::green)
     throw SceneError(sc.file, "membrane.strain", "the FE model is the StVK (Green strain) membrane: use \"green\"");
 }
