@@ -42,9 +42,10 @@ void ExplicitSolver::step() {
     if (p != 0) load->add_forces(p, x_.data(), f_.data());
   if (extra_) extra_(x_.data(), v_.data(), f_.data());
   const std::size_t ndof = x_.size();
-  if (!started_) {  // corrected Eq 12
+  if (!started_ || restart_) {  // corrected Eq 12
     for (std::size_t i = 0; i < ndof; ++i) v_[i] = -0.5 * dt_ * f_[i] * inv_mass_[i];
     started_ = true;
+    restart_ = false;
   }
   const double beta = 0.5 * alpha_ * dt_;
   const double keep = (1 - beta) / (1 + beta), gain = dt_ / (1 + beta);
@@ -56,6 +57,14 @@ void ExplicitSolver::step() {
   if (!std::isfinite(x_[0]) || !std::isfinite(v_[ndof - 1])) non_finite_ = true;
   time_ += dt_;
   ++step_;
+}
+
+double ExplicitSolver::kinetic_energy(const std::vector<int>& nodes) const {
+  double e2 = 0;
+  for (int n : nodes)
+    for (int i = 3 * n; i < 3 * n + 3; ++i)
+      if (inv_mass_[i] != 0) e2 += v_[i] * v_[i] / inv_mass_[i];
+  return 0.5 * e2;
 }
 
 double ExplicitSolver::max_speed() const {

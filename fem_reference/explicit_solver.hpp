@@ -30,6 +30,11 @@ class ExplicitSolver {
   // them): f += F(x_n, v_{n-1/2}); x, v, f: #nodes*3.
   void set_extra_forces(std::function<void(const double* x, const double* v, double* f)> fn) { extra_ = std::move(fn); }
   void step();  // one step of Eq 11
+  // Kinetic damping: the next step starts again from rest at x_n (corrected Eq 12), as
+  // springmass::Simulation::restart_from_rest.
+  void restart_from_rest() { restart_ = true; }
+  // 1/2 m v_{n-1/2}.v_{n-1/2} over the given nodes [J].
+  double kinetic_energy(const std::vector<int>& nodes) const;
 
   double time() const { return time_; }
   long steps_taken() const { return step_; }
@@ -48,7 +53,7 @@ class ExplicitSolver {
   double dt_, alpha_;
   double time_ = 0;
   long step_ = 0;
-  bool started_ = false, non_finite_ = false;
+  bool started_ = false, restart_ = false, non_finite_ = false;
 };
 
 // Damped relaxation to a steady state with the rule of `inflate run` (apps/run_driver.cpp): every

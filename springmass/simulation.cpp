@@ -48,6 +48,13 @@ double Simulation::relative_residual() const {
   return e2 > 0 ? std::sqrt(r2 / e2) : std::sqrt(r2);
 }
 
+double Simulation::kinetic_energy(const std::vector<int>& nodes) const {
+  double e2 = 0;
+  for (int n : nodes)
+    for (int i = 3 * n; i < 3 * n + 3; ++i) e2 += mass_[n] * v_new_[i] * v_new_[i];
+  return 0.5 * e2;
+}
+
 double region_volume(const PressureRegion& region, const double* x) {
   return enclosed_volume(region.triangles, region.lids, x);
 }
@@ -85,10 +92,11 @@ void Simulation::compute_forces() {
 void Simulation::step(const std::function<void(const StepView&)>* observer) {
   compute_forces();
   const std::size_t ndof = x_.size();
-  if (!started_) {  // corrected Eq 12: v_{-1/2} = -dt/2 F_0/m
+  if (!started_ || restart_) {  // corrected Eq 12: v_{-1/2} = -dt/2 F_0/m
     for (std::size_t i = 0; i < ndof; ++i)
       v_old_[i] = -0.5 * dt_ * (f_int_[i] + f_ext_[i] + (extra_ ? f_extra_[i] : 0.0)) * inv_mass_[i];
     started_ = true;
+    restart_ = false;
   }
   const double beta = 0.5 * alpha_ * dt_;
   const double keep = (1 - beta) / (1 + beta), gain = dt_ / (1 + beta);

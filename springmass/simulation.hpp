@@ -87,6 +87,12 @@ class Simulation {
   // One step of Eq 11. If observer is set, it sees the state at t_n (positions x_n, half-step
   // velocities either side) and the strain energy of the energy book is evaluated at x_n.
   void step(const std::function<void(const StepView&)>* observer = nullptr);
+  // Kinetic damping (dynamic relaxation): the next step starts again from rest at x_n, with the
+  // start of the corrected Eq 12 (v_{n-1/2} = -dt/2 F_n/m), i.e. all velocities are set to zero.
+  // Called at a peak of the kinetic energy, it removes the energy of the dominant mode.
+  void restart_from_rest() { restart_ = true; }
+  // 1/2 m v_{n+1/2}.v_{n+1/2} over the given nodes after the last step [J].
+  double kinetic_energy(const std::vector<int>& nodes) const;
 
   double time() const { return time_; }
   long steps_taken() const { return step_; }
@@ -119,6 +125,7 @@ class Simulation {
   double time_ = 0;
   long step_ = 0;
   bool started_ = false;
+  bool restart_ = false;  // restart_from_rest() was called
   bool non_finite_ = false;
   EnergyBook energy_;
 };

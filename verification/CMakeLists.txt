@@ -16,7 +16,8 @@ foreach(id hencky capped_cylinder timestep_stability
            contact_sheet_drop contact_momentum contact_no_intersection contact_stability_map
            gas_blowdown gas_filling gas_conservation gas_orders gas_integrators_agree gas_cost_accuracy gas_stiff gas_two_chamber
            hinge_law zfold_tube curvefold_tube one_fold_tube
-           fem_cst_equivalence fem_hencky speed_accuracy_hencky fem_capped_cylinder fem_vs_springmass_tube fem_mpi)
+           fem_cst_equivalence fem_hencky speed_accuracy_hencky fem_capped_cylinder fem_vs_springmass_tube fem_mpi
+           cantilever_springmass cantilever_fem)
   add_test(NAME verify_${id}
            COMMAND inflate verify ${id} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
   set_tests_properties(verify_${id} PROPERTIES LABELS verification)

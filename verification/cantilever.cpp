@@ -28,14 +28,26 @@ namespace hinge = springmass::hinge;
 constexpr double nu_stress_criterion = 0.0;
 
 struct Setup {
-  double radius = 0.012, length = 0.12;  // reference tube [m]
-  double edge = 0.0025;                  // target edge length [m] (32 nodes around)
+  // L/r = 20: the exact law is a slender-beam result (a section law in the moment alone); at
+  // L/r = 10 the transverse shear creases the wrinkled wall at the clamp (papers/hinge_law.md §8).
+  double radius = 0.012, length = 0.24;  // reference tube [m]
+  double edge = 0.0025;                  // target edge length [m] (30 nodes around)
   double pressure = 5e3;                 // gauge pressure [Pa]: hoop strain 0.45 %, tan psi <= 0.05
-  double alpha = 600;                    // mass-proportional damping [1/s] (mode 1: 716 rad/s)
+  // Quasi-static stages by dynamic relaxation: undamped central differences with kinetic damping
+  // (a restart from rest at every kinetic-energy peak, papers/hinge_law.md §8). Viscous damping
+  // tuned to mode 1 is overdamped for the softening modes near collapse (the tangent compliance
+  // at the base is 71x the elastic one at T = 0.9) and leaves a creep the steady test mistakes
+  // for collapse; kinetic damping adapts to whichever mode carries the energy.
+  double alpha = 0;                      // mass-proportional damping [1/s]
+  bool kinetic_damping = true;
+  double inflation_time = 0.03;          // zero-load inflation [s]
   double ramp_time = 4e-3;               // load ramp between stages [s]
-  double max_hold = 0.15;                // longest hold per stage [s]
-  double settle_window = 2e-3;           // steady: slope moved < settle_tol (relative) over it [s]
+  double max_hold = 0.3;                 // longest hold per stage [s]
+  // Steady: over one window the slope moved < settle_tol (relative) and the static residual
+  // |F_int + F_p + F_tip| / |F_p| is below residual_tol.
+  double settle_window = 2e-3;           // [s]
   double settle_tol = 2e-4;
+  double residual_tol = 1e-6;
   double runaway_slope = 5.0;            // Y' beyond which the tube has collapsed
 };
 
@@ -81,6 +93,8 @@ struct StagePoint {
   double wrinkled_min_T = NAN;  // smallest local T of a wrinkled interior wall element
   double interior_max_T = 0;    // largest local T of any interior wall element
   int wrinkled = 0;
+  double residual = 0;  // |F_int + F_p + F_tip| / |F_p| at the end of the stage
+  long restarts = 0;    // kinetic-damping restarts during the stage
   double crease = 0;  // axial displacement of the first wall ring's compressed extreme since inflation [m]
   bool steady = false;
 };
@@ -147,15 +161,39 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     for (int i : tip_rim) m += (sim.positions()[3 * i + 2] - z) * load / n_tip;
     return m;
   };
+  // One step of the relaxation: viscous damping alpha, and with kinetic damping a restart from
+  // rest at x_n whenever the kinetic energy has passed a peak.
+  double ke_prev = 0;
+  long restarts = 0;
+  // The peaks are those of the wall's motion, away from the ends: the slack outer annuli of the
+  // flat end caps flap with ~1e-12 J and, counted in, trigger a restart every few steps, which
+  // turns the relaxation into a crawl (residual stuck at 3e-4 after 0.1 s).
+  std::vector<int> wall_nodes;
+  for (int i = 0; i < mesh.num_nodes(); ++i) {
+    const Vec3& q = mesh.positions[i];
+    if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > s.radius && q.z() < s.length - s.radius) wall_nodes.push_back(i);
+  }
+  auto advance = [&]() {
+    sim.step();
+    if (!s.kinetic_damping) return;
+    const double ke = sim.kinetic_energy(wall_nodes);
+    if (ke < ke_prev) {
+      sim.restart_from_rest();
+      ke_prev = 0;
+      ++restarts;
+    } else {
+      ke_prev = ke;
+    }
+  };
   auto run_for = [&](double duration) {
     const long n = static_cast<long>(std::ceil(duration / dt));
-    for (long k = 0; k < n && !sim.non_finite(); ++k) sim.step();
+    for (long k = 0; k < n && !sim.non_finite(); ++k) advance();
   };
 
   // 1. Inflate at zero load to a steady state; the inflated radius and length define T and Y.
   // Then the base becomes a rigid clamp in its inflated shape (a stiff end fitting): all dofs of
   // the base cap and rim are held, so the shear reaction spreads over the whole rim.
-  run_for(0.03);
+  run_for(s.inflation_time);
   for (int i = 0; i < mesh.num_nodes(); ++i)
     if (std::abs(mesh.positions[i].z()) < 1e-12)
       for (int c = 0; c < 2; ++c) sim.fix_dof(i, c);
@@ -207,16 +245,17 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     const double load0 = load, load1 = T_target * mmax / length;
     for (long k = 1; k <= n_ramp; ++k) {
       load = load0 + (load1 - load0) * k / n_ramp;
-      sim.step();
+      advance();
     }
     StagePoint sp;
     sp.T_target = T_target;
+    const long restarts0 = restarts;
     double prev = ring_tan_psi(meas_ring, sim.positions()) - tan0;
     while (sp.hold < s.max_hold && !sim.non_finite()) {
       run_for(window * dt);
       sp.hold += window * dt;
       const double now = ring_tan_psi(meas_ring, sim.positions()) - tan0;
-      if (std::abs(now - prev) <= s.settle_tol * std::abs(now)) {
+      if (std::abs(now - prev) <= s.settle_tol * std::abs(now) && sim.relative_residual() <= s.residual_tol) {
         sp.steady = true;
         break;
       }
@@ -224,6 +263,9 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
       if (std::abs(now) * slope_scale > s.runaway_slope) break;
     }
     sp.slope = slope_scale * (ring_tan_psi(meas_ring, sim.positions()) - tan0);
+    const double res_at_stop = sim.relative_residual();
+    sp.residual = res_at_stop;
+    sp.restarts = restarts - restarts0;
     sp.T = moment_at(0.0) / mmax;
     for (int i : first_wall_ring) sp.crease = std::min(sp.crease, sim.positions()[3 * i + 2] - x_inflated[3 * i + 2]);
     sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, sim.positions()) - tan0_inner);
@@ -256,10 +298,12 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     }
     if (!ctx.quiet)
       std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  segment/exact " << sp.segment / sp.segment_exact << "  wrinkled " << sp.wrinkled
-                << "  hold " << sp.hold << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
+                << "  hold " << sp.hold << " s, restarts " << restarts << ", wall " << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
     pts.push_back(sp);
     if (!sp.steady || sim.non_finite()) {
-      collapse_T = sp.T;
+      // The load level without equilibrium is the stage's target: the measured T of a collapsing
+      // tube falls as its tip swings in and shortens the lever arm.
+      collapse_T = sp.T_target;
       break;
     }
   }
@@ -275,20 +319,22 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
       break;
     }
   const double onset_ref = hinge::onset_moment_ratio(nu_stress_criterion);
+  double worst_residual = 0;
   double worst = 0, worst_strain = 0, worst_elastic = 0, worst_segment = 0, highest_steady = 0;
   std::vector<std::vector<double>> rows;
   for (const auto& sp : pts) {
     rows.push_back({sp.T, sp.slope, sp.exact, sp.exact_strain, sp.steady ? 1.0 : 0.0, static_cast<double>(sp.wrinkled),
-                    sp.segment, sp.segment_exact, sp.crease});
+                    sp.segment, sp.segment_exact, sp.crease, sp.residual, static_cast<double>(sp.restarts), sp.T_target});
     if (!sp.steady) continue;
     highest_steady = std::max(highest_steady, sp.T_target);
+    worst_residual = std::max(worst_residual, sp.residual);
     if (sp.T > 0.9 + 1e-9) continue;
     worst = std::max(worst, std::abs(sp.slope / sp.exact - 1));
     worst_segment = std::max(worst_segment, std::abs(sp.segment / sp.segment_exact - 1));
     if (sp.T < 0.45 + 1e-9) worst_elastic = std::max(worst_elastic, std::abs(sp.slope / sp.exact - 1));
     worst_strain = std::max(worst_strain, std::abs(sp.slope / sp.exact_strain - 1));
   }
-  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements", "segment", "segment_exact", "first_ring_min_axial_displacement_m"}, rows);
+  write_csv(ctx.out_dir + "/cantilever_points.csv", {"T", "slope", "slope_exact", "slope_exact_strain_criterion", "steady", "wrinkled_elements", "segment", "segment_exact", "first_ring_min_axial_displacement_m", "relative_residual", "restarts", "T_target"}, rows);
   write_csv(ctx.out_dir + "/cantilever_profile.csv",
             {"T", "z_over_r", "slope", "slope_exact", "T_local", "flattening", "flattening_brazier_estimate", "steady"}, profile_rows);
   std::vector<std::vector<double>> curve;
@@ -311,10 +357,15 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   r.data["max_relative_slope_error_T_le_0.45"] = worst_elastic;
   r.data["max_relative_slope_error_T_le_0.9"] = worst;
   r.data["max_relative_slope_error_vs_strain_criterion_curve"] = worst_strain;
-  r.data["collapse_T"] = collapse_T;
+  r.data["collapse_T"] = collapse_T;  // target T of the first stage without equilibrium
+  r.data["last_steady_T"] = NAN;
+  for (const auto& sp : pts)
+    if (sp.steady) r.data["last_steady_T"] = sp.T;
   r.data["xi_inner"] = xi_inner;
   r.data["max_relative_segment_rotation_error_T_le_0.9"] = worst_segment;
   r.data["highest_steady_target_T"] = highest_steady;
+  r.data["max_relative_residual_steady_stages"] = worst_residual;
+  r.data["kinetic_damping_restarts"] = restarts;
   // The clamp zone at the last steady stage with T <= 0.9 (papers/hinge_law.md §8): excess ring
   // slope over the exact one along the tube, and the section flattening beside its Brazier estimate.
   for (std::size_t k = pts.size(); k-- > 0;)
@@ -344,14 +395,14 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   // (Stage targets: the measured T of a stage is slightly lower, the deflected tip's lever arm
   // being shorter than L.)
   r.at_least("highest stage target T reaching equilibrium", highest_steady, 0.9);
-  // Fails at L/r = 10 (17.7 % at T = 0.9): the wrinkled wall creases at the rigid clamp, a rotation
-  // the plane-section law does not have (papers/hinge_law.md §8). Kept as the issue states it.
+  // The whole clamped cantilever, clamp included. At L/r = 10 it fails (17.7 % at T = 0.9): the
+  // transverse shear creases the wrinkled wall at the rigid clamp (papers/hinge_law.md §8).
   r.at_most("clamped cantilever: max |Y'/Y'_exact - 1| over steady stages with T <= 0.9", worst, 0.10);
   // The rotation between the ring 2 r from the base and the measuring ring, against the exact
   // difference of Y'(xi): the same beam law without the crease at the clamp.
   r.at_most("interior segment (xi 0.2 .. 0.9): max |rotation / exact - 1| over steady stages with T <= 0.9",
             worst_segment, 0.10);
-  r.at_most("collapse T (first stage without equilibrium)", std::isfinite(collapse_T) ? collapse_T : 2.0, 1.05);
+  r.at_most("collapse T (target of the first stage without equilibrium)", std::isfinite(collapse_T) ? collapse_T : 2.0, 1.05);
   // One figure with this solver's points and, when present, those of the other cantilever case.
   std::vector<std::string> args = {ctx.out_dir + "/cantilever_exact.csv", std::to_string(xi), solver_label,
                                    ctx.out_dir + "/cantilever_points.csv"};

@@ -22,6 +22,8 @@ class CantileverSolver {
  public:
   virtual ~CantileverSolver() = default;
   virtual void step() = 0;
+  virtual double kinetic_energy(const std::vector<int>& nodes) const = 0;  // of these nodes, last step [J]
+  virtual void restart_from_rest() = 0;                         // kinetic damping: v = 0 at x_n
   virtual double dt() const = 0;                                // [s]
   virtual const std::vector<double>& positions() const = 0;     // x_n [m]
   virtual void fix_dof(int node, int component) = 0;            // hold that position dof

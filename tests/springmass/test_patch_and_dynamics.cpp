@@ -65,6 +65,57 @@ BOOST_AUTO_TEST_CASE(uniaxial_patch_gives_minus_nu) {
   }
 }
 
+// Kinetic damping (restart_from_rest at each kinetic-energy peak, as the cantilever cases relax
+// their load stages): undamped steps, yet the uniaxial patch reaches its equilibrium; each
+// restart starts from rest (v_n = 0 on the next step) and the energy KE + U never grows.
+BOOST_AUTO_TEST_CASE(kinetic_damping_relaxes_the_uniaxial_patch) {
+  const geometry::Mesh mesh = geometry::make_structured_rectangle(1.0, 0.5, 8, 4);
+  MembraneModel mm;
+  mm.material = soft();
+  std::vector<geometry::Vec3> x0 = mesh.positions;
+  for (auto& p : x0) p.x() *= 1.01;
+  Simulation sim(mesh, x0, mm, 0.9 * stable_time_step(mesh, mm.material), 0.0);
+  for (int i = 0; i < mesh.num_nodes(); ++i) sim.fix_dof(i, 2);
+  for (int i : geometry::node_group(mesh, "left")) sim.fix_dof(i, 0);
+  for (int i : geometry::node_group(mesh, "right")) sim.fix_dof(i, 0);
+  sim.fix_dof(geometry::node_group(mesh, "left").front(), 1);
+  std::vector<int> all(mesh.num_nodes());
+  for (int i = 0; i < mesh.num_nodes(); ++i) all[i] = i;
+  double ke_prev = 0, energy_at_last_restart = sim.strain_energy_now(), worst_growth = 0, worst_start = 0;
+  int restarts = 0;
+  bool just_restarted = false;
+  long steps = 0;
+  for (; (steps < 20000 && sim.relative_residual() > 1e-12) || steps < 10; ++steps) {
+    sim.step();
+    if (just_restarted) worst_start = std::max(worst_start, sim.energy().kinetic / energy_at_last_restart);
+    just_restarted = false;
+    const double ke = sim.kinetic_energy(all);
+    if (ke < ke_prev) {
+      const double u = sim.strain_energy_now();
+      worst_growth = std::max(worst_growth, (u - energy_at_last_restart) / energy_at_last_restart);
+      energy_at_last_restart = u;
+      sim.restart_from_rest();
+      just_restarted = true;
+      ke_prev = 0;
+      ++restarts;
+    } else {
+      ke_prev = ke;
+    }
+  }
+  double worst = 0;
+  for (int e = 0; e < sim.membrane().num_elements(); ++e) {
+    const ElementState st = sim.membrane().element_state(sim.positions().data(), e);
+    const auto E = local_to_global(sim.membrane().frames()[e], st.strain, true);
+    worst = std::max(worst, std::abs(E[4] / E[0] + mm.material.poisson_ratio));
+  }
+  BOOST_TEST_MESSAGE("kinetic damping: " << steps << " steps, " << restarts << " restarts, residual "
+                     << sim.relative_residual() << ", max |eps_y/eps_x + nu| = " << worst);
+  BOOST_TEST(restarts >= 1);
+  BOOST_TEST(worst_start <= 1e-20);   // v_n = 0 exactly on the step after a restart
+  BOOST_TEST(worst_growth <= 1e-12);  // the potential at restarts only falls
+  BOOST_TEST(worst <= 1e-9);
+}
+
 // Simple shear u_x = gamma y prescribed on the boundary: every element carries tau = G gamma.
 BOOST_AUTO_TEST_CASE(simple_shear_patch_gives_G_gamma) {
   const geometry::Mesh mesh = geometry::make_structured_rectangle(1.0, 1.0, 6, 6);

@@ -43,8 +43,12 @@ for k, (label, pts) in enumerate(solvers):
                  ms=3, mfc="none", alpha=0.7, label=f"{label}: interior segment ξ 0.2 … 0.9" if rows is steady else None)
 if len(solvers) > 1:  # the solvers' spread, stage by stage
     (la, a), (lb, b) = solvers[:2]
-    d = max(abs(float(p["slope"]) / float(q["slope"]) - 1) for p, q in zip(a, b))
-    ax2.text(0.98, 0.02, f"max |Y'({la}) / Y'({lb}) - 1| = {d:.1e}", transform=ax2.transAxes, ha="right", fontsize=7)
+    # Over the stages both solvers held in equilibrium (a collapsing stage is stopped wherever
+    # the runaway test catches it, so its state is not comparable).
+    d = max(abs(float(p["slope"]) / float(q["slope"]) - 1) for p, q in zip(a, b)
+            if float(p["steady"]) > 0 and float(q["steady"]) > 0)
+    ax2.text(0.98, 0.02, f"max |Y'({la}) / Y'({lb}) - 1| = {d:.1e} (steady stages)", transform=ax2.transAxes,
+             ha="right", fontsize=7)
 ax.axhline(0.5, color="grey", lw=0.5)
 ax.set_xlim(0, 2.0)
 ax.set_ylim(0, 1.12)
@@ -54,6 +58,7 @@ ax.set_title("Pressurised tube cantilever, tip load")
 ax.grid(True, lw=0.3)
 ax.legend(fontsize=7, loc="lower right")
 ax2.axhspan(0.9, 1.1, color="grey", alpha=0.15, lw=0)
+ax2.set_ylim(0.8, 1.3)  # the collapsed stage's ratio (far above) is marked on the left panel
 ax2.axvline(0.5, color="grey", lw=0.5)
 ax2.set_xlabel("T")
 ax2.set_ylabel("measured / exact (stress criterion)")

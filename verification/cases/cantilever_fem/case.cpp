@@ -23,6 +23,8 @@ class FemCantilever final : public CantileverSolver {
     solver_.add_pressure(&load_, p);
   }
   void step() override { solver_.step(); }
+  double kinetic_energy(const std::vector<int>& nodes) const override { return solver_.kinetic_energy(nodes); }
+  void restart_from_rest() override { solver_.restart_from_rest(); }
   double dt() const override { return solver_.dt(); }
   const std::vector<double>& positions() const override { return solver_.positions(); }
   void fix_dof(int node, int c) override {

@@ -21,6 +21,8 @@ class SpringMassCantilever final : public CantileverSolver {
     sim_.add_pressure_region(region);
   }
   void step() override { sim_.step(); }
+  double kinetic_energy(const std::vector<int>& nodes) const override { return sim_.kinetic_energy(nodes); }
+  void restart_from_rest() override { sim_.restart_from_rest(); }
   double dt() const override { return sim_.dt(); }
   const std::vector<double>& positions() const override { return sim_.positions(); }
   void fix_dof(int node, int c) override { sim_.fix_dof(node, c); }
