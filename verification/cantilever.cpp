@@ -40,6 +40,7 @@ struct Setup {
   // for collapse; kinetic damping adapts to whichever mode carries the energy.
   double alpha = 0;                      // mass-proportional damping [1/s]
   bool kinetic_damping = true;
+  int kinetic_damping_falling = 3;       // restart after this many steps of falling kinetic energy
   double inflation_time = 0.03;          // zero-load inflation [s]
   double ramp_time = 4e-3;               // load ramp between stages [s]
   double max_hold = 0.3;                 // longest hold per stage [s]
@@ -162,7 +163,9 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     return m;
   };
   // One step of the relaxation: viscous damping alpha, and with kinetic damping a restart from
-  // rest at x_n whenever the kinetic energy has passed a peak.
+  // rest at x_n once the kinetic energy has passed a peak (fallen for kinetic_damping_falling
+  // steps: at h = 1.5 mm the spring-mass wall's energy has a per-step ripple which, taken for
+  // peaks, restarted it every ~6 steps; papers/hinge_law.md §8).
   double ke_prev = 0;
   long restarts = 0;
   // The peaks are those of the wall's motion, away from the ends: the slack outer annuli of the
@@ -173,16 +176,18 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     const Vec3& q = mesh.positions[i];
     if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > s.radius && q.z() < s.length - s.radius) wall_nodes.push_back(i);
   }
+  int falling = 0;  // consecutive steps with falling kinetic energy
   auto advance = [&]() {
     sim.step();
     if (!s.kinetic_damping) return;
     const double ke = sim.kinetic_energy(wall_nodes);
-    if (ke < ke_prev) {
+    falling = ke < ke_prev ? falling + 1 : 0;
+    ke_prev = ke;
+    if (falling >= s.kinetic_damping_falling) {
       sim.restart_from_rest();
       ke_prev = 0;
+      falling = 0;
       ++restarts;
-    } else {
-      ke_prev = ke;
     }
   };
   auto run_for = [&](double duration) {
@@ -400,7 +405,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   r.at_most("clamped cantilever: max |Y'/Y'_exact - 1| over steady stages with T <= 0.9", worst, 0.10);
   // The rotation between the ring 2 r from the base and the measuring ring, against the exact
   // difference of Y'(xi): the same beam law without the crease at the clamp.
-  r.at_most("interior segment (xi 0.2 .. 0.9): max |rotation / exact - 1| over steady stages with T <= 0.9",
+  r.at_most("interior segment (ring 2 r from the base .. measuring ring): max |rotation / exact - 1| over steady stages with T <= 0.9",
             worst_segment, 0.10);
   r.at_most("collapse T (target of the first stage without equilibrium)", std::isfinite(collapse_T) ? collapse_T : 2.0, 1.05);
   // One figure with this solver's points and, when present, those of the other cantilever case.

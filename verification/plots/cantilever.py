@@ -40,7 +40,7 @@ for k, (label, pts) in enumerate(solvers):
         ax2.plot(T, [a / b for a, b in zip(col(rows, "slope"), col(rows, "slope_exact"))], mark + "-", color=c,
                  ms=4, mfc="none" if k else c, label=f"{label}: clamped cantilever Y'(ξ)" if rows is steady else None)
         ax2.plot(T, [a / b for a, b in zip(col(rows, "segment"), col(rows, "segment_exact"))], mark + "--", color=c,
-                 ms=3, mfc="none", alpha=0.7, label=f"{label}: interior segment ξ 0.2 … 0.9" if rows is steady else None)
+                 ms=3, mfc="none", alpha=0.7, label=f"{label}: interior segment (2 r … measuring ring)" if rows is steady else None)
 if len(solvers) > 1:  # the solvers' spread, stage by stage
     (la, a), (lb, b) = solvers[:2]
     # Over the stages both solvers held in equilibrium (a collapsing stage is stopped wherever
