@@ -222,6 +222,39 @@ BOOST_AUTO_TEST_CASE(newton_and_explicit_relaxation_agree_on_a_clamped_disc) {
   BOOST_TEST_MESSAGE("explicit relaxation (" << rr.steps << " steps) vs Newton: max|dx| / max|u| = " << diff / wmax);
   // steady when the remaining change |v| 2/alpha < tol |u|: a few tol of the displacement
   BOOST_CHECK_SMALL(diff / wmax, 20 * tol);
+
+  // Dynamic relaxation with kinetic damping (restart_from_rest at each kinetic-energy peak, as
+  // the cantilever cases relax their stages), undamped: reaches the same equilibrium.
+  fem_reference::ExplicitSolver kd(fe, X, 0.9 * fe.stable_time_step(), 0.0);
+  kd.add_pressure(&load, p);
+  for (int i : disc.node_groups.at("rim"))
+    for (int c = 0; c < 3; ++c) kd.fix_dof(i, c);
+  std::vector<int> all(disc.num_nodes());
+  for (int i = 0; i < disc.num_nodes(); ++i) all[i] = i;
+  double ke_prev = 0;
+  int restarts = 0, falling = 0;
+  long steps = 0;
+  for (; steps < 400000; ++steps) {
+    kd.step();
+    const double ke = kd.kinetic_energy(all);
+    falling = ke < ke_prev ? falling + 1 : 0;  // restart after 3 falling steps, as the cases do
+    ke_prev = ke;
+    if (falling >= 3) {
+      kd.restart_from_rest();
+      ke_prev = 0;
+      falling = 0;
+      ++restarts;
+    }
+    // 1e-7: above the round-off floor of |R| / |F_p| at 0.1 Pa (a few 1e-9, see above)
+    if (steps % 100 == 0 && newton.relative_residual(p, kd.positions()) < 1e-7) break;
+  }
+  double diff_kd = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) diff_kd = std::max(diff_kd, std::abs(kd.positions()[i] - x[i]));
+  BOOST_TEST_MESSAGE("kinetic damping: " << steps << " steps (viscous: " << rr.steps << "), " << restarts
+                     << " restarts, vs Newton max|dx| / max|u| = " << diff_kd / wmax);
+  BOOST_CHECK_GE(restarts, 1);
+  BOOST_CHECK_LT(steps, 400000);
+  BOOST_CHECK_SMALL(diff_kd / wmax, 1e-6);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
