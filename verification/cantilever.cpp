@@ -6,6 +6,7 @@
 #include "geometry/components.hpp"
 #include "springmass/hinge_drive.hpp"
 #include "springmass/hinge_law.hpp"
+#include "springmass/kinetic_damping.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -166,8 +167,6 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   // rest at x_n once the kinetic energy has passed a peak (fallen for kinetic_damping_falling
   // steps: at h = 1.5 mm the spring-mass wall's energy has a per-step ripple which, taken for
   // peaks, restarted it every ~6 steps; papers/hinge_law.md §8).
-  double ke_prev = 0;
-  long restarts = 0;
   // The peaks are those of the wall's motion, away from the ends: the slack outer annuli of the
   // flat end caps flap with ~1e-12 J and, counted in, trigger a restart every few steps, which
   // turns the relaxation into a crawl (residual stuck at 3e-4 after 0.1 s).
@@ -176,19 +175,10 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     const Vec3& q = mesh.positions[i];
     if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > s.radius && q.z() < s.length - s.radius) wall_nodes.push_back(i);
   }
-  int falling = 0;  // consecutive steps with falling kinetic energy
+  springmass::KineticDamping kinetic_damping(s.kinetic_damping_falling);
   auto advance = [&]() {
     sim.step();
-    if (!s.kinetic_damping) return;
-    const double ke = sim.kinetic_energy(wall_nodes);
-    falling = ke < ke_prev ? falling + 1 : 0;
-    ke_prev = ke;
-    if (falling >= s.kinetic_damping_falling) {
-      sim.restart_from_rest();
-      ke_prev = 0;
-      falling = 0;
-      ++restarts;
-    }
+    if (s.kinetic_damping) kinetic_damping.after_step(sim, wall_nodes);
   };
   auto run_for = [&](double duration) {
     const long n = static_cast<long>(std::ceil(duration / dt));
@@ -254,7 +244,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     }
     StagePoint sp;
     sp.T_target = T_target;
-    const long restarts0 = restarts;
+    const long restarts0 = kinetic_damping.restarts();
     double prev = ring_tan_psi(meas_ring, sim.positions()) - tan0;
     while (sp.hold < s.max_hold && !sim.non_finite()) {
       run_for(window * dt);
@@ -268,9 +258,8 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
       if (std::abs(now) * slope_scale > s.runaway_slope) break;
     }
     sp.slope = slope_scale * (ring_tan_psi(meas_ring, sim.positions()) - tan0);
-    const double res_at_stop = sim.relative_residual();
-    sp.residual = res_at_stop;
-    sp.restarts = restarts - restarts0;
+    sp.residual = sim.relative_residual();
+    sp.restarts = kinetic_damping.restarts() - restarts0;
     sp.T = moment_at(0.0) / mmax;
     for (int i : first_wall_ring) sp.crease = std::min(sp.crease, sim.positions()[3 * i + 2] - x_inflated[3 * i + 2]);
     sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, sim.positions()) - tan0_inner);
@@ -303,7 +292,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     }
     if (!ctx.quiet)
       std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  segment/exact " << sp.segment / sp.segment_exact << "  wrinkled " << sp.wrinkled
-                << "  hold " << sp.hold << " s, restarts " << restarts << ", wall " << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
+                << "  hold " << sp.hold << " s, restarts " << kinetic_damping.restarts() << ", wall " << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
     pts.push_back(sp);
     if (!sp.steady || sim.non_finite()) {
       // The load level without equilibrium is the stage's target: the measured T of a collapsing
@@ -370,7 +359,7 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   r.data["max_relative_segment_rotation_error_T_le_0.9"] = worst_segment;
   r.data["highest_steady_target_T"] = highest_steady;
   r.data["max_relative_residual_steady_stages"] = worst_residual;
-  r.data["kinetic_damping_restarts"] = restarts;
+  r.data["kinetic_damping_restarts"] = kinetic_damping.restarts();
   // The clamp zone at the last steady stage with T <= 0.9 (papers/hinge_law.md §8): excess ring
   // slope over the exact one along the tube, and the section flattening beside its Brazier estimate.
   for (std::size_t k = pts.size(); k-- > 0;)

@@ -6,6 +6,7 @@
 #include "fem_reference/pressure_load.hpp"
 #include "fem_reference/static_solver.hpp"
 #include "geometry/shapes.hpp"
+#include "springmass/kinetic_damping.hpp"
 #include "springmass/membrane.hpp"
 #include "springmass/simulation.hpp"
 #include "tests/fem_reference/test_support.hpp"
@@ -231,23 +232,15 @@ BOOST_AUTO_TEST_CASE(newton_and_explicit_relaxation_agree_on_a_clamped_disc) {
     for (int c = 0; c < 3; ++c) kd.fix_dof(i, c);
   std::vector<int> all(disc.num_nodes());
   for (int i = 0; i < disc.num_nodes(); ++i) all[i] = i;
-  double ke_prev = 0;
-  int restarts = 0, falling = 0;
+  springmass::KineticDamping kinetic_damping(3);  // the cantilever cases' rule
   long steps = 0;
   for (; steps < 400000; ++steps) {
     kd.step();
-    const double ke = kd.kinetic_energy(all);
-    falling = ke < ke_prev ? falling + 1 : 0;  // restart after 3 falling steps, as the cases do
-    ke_prev = ke;
-    if (falling >= 3) {
-      kd.restart_from_rest();
-      ke_prev = 0;
-      falling = 0;
-      ++restarts;
-    }
+    kinetic_damping.after_step(kd, all);
     // 1e-7: above the round-off floor of |R| / |F_p| at 0.1 Pa (a few 1e-9, see above)
     if (steps % 100 == 0 && newton.relative_residual(p, kd.positions()) < 1e-7) break;
   }
+  const long restarts = kinetic_damping.restarts();
   double diff_kd = 0;
   for (std::size_t i = 0; i < x.size(); ++i) diff_kd = std::max(diff_kd, std::abs(kd.positions()[i] - x[i]));
   BOOST_TEST_MESSAGE("kinetic damping: " << steps << " steps (viscous: " << rr.steps << "), " << restarts

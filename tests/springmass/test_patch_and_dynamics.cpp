@@ -2,6 +2,7 @@
 // scheme: bounded O(dt^2) energy error without drift, linear momentum to round-off.
 
 #include "geometry/shapes.hpp"
+#include "springmass/kinetic_damping.hpp"
 #include "springmass/simulation.hpp"
 #include "test_support.hpp"
 
@@ -81,27 +82,21 @@ BOOST_AUTO_TEST_CASE(kinetic_damping_relaxes_the_uniaxial_patch) {
   sim.fix_dof(geometry::node_group(mesh, "left").front(), 1);
   std::vector<int> all(mesh.num_nodes());
   for (int i = 0; i < mesh.num_nodes(); ++i) all[i] = i;
-  double ke_prev = 0, energy_at_last_restart = sim.strain_energy_now(), worst_growth = 0, worst_start = 0;
-  int restarts = 0;
+  KineticDamping kinetic_damping(1);  // restart at the first falling step
+  double energy_at_last_restart = sim.strain_energy_now(), worst_growth = 0, worst_start = 0;
   bool just_restarted = false;
   long steps = 0;
   for (; (steps < 20000 && sim.relative_residual() > 1e-12) || steps < 10; ++steps) {
     sim.step();
     if (just_restarted) worst_start = std::max(worst_start, sim.energy().kinetic / energy_at_last_restart);
-    just_restarted = false;
-    const double ke = sim.kinetic_energy(all);
-    if (ke < ke_prev) {
+    just_restarted = kinetic_damping.after_step(sim, all);
+    if (just_restarted) {
       const double u = sim.strain_energy_now();
       worst_growth = std::max(worst_growth, (u - energy_at_last_restart) / energy_at_last_restart);
       energy_at_last_restart = u;
-      sim.restart_from_rest();
-      just_restarted = true;
-      ke_prev = 0;
-      ++restarts;
-    } else {
-      ke_prev = ke;
     }
   }
+  const long restarts = kinetic_damping.restarts();
   double worst = 0;
   for (int e = 0; e < sim.membrane().num_elements(); ++e) {
     const ElementState st = sim.membrane().element_state(sim.positions().data(), e);
