@@ -13,6 +13,9 @@ void check_fem_mpi_model(const Model& m) {
   const Scene& sc = m.scene;
   if (sc.has_gas) throw SceneError(sc.file, "gas", "the distributed FE run takes a prescribed pressure only");
   if (sc.has_contact) throw SceneError(sc.file, "contact", "the distributed FE run has no self-contact");
+  if (!sc.body_forces.empty())
+    throw SceneError(sc.file, sc.body_forces.front().name == "gravity" ? "gravity" : "body_forces",
+                     "the distributed FE run has no body forces (use inflate run --solver fem)");
   for (const LoadRegion& r : m.loads)
     if (!r.surface.lids.empty()) throw SceneError(sc.file, "mesh.closures", "the distributed FE run has no lids");
   for (const HingeSpec& h : sc.hinges)
@@ -47,6 +50,12 @@ class FemMpiAdapter final : public SolverAdapter {
     throw std::logic_error("the distributed FE run has no extra forces (refused by check_fem_mpi_model)");
   }
   void set_gauge_pressure(int load, double p) override { ex_->set_gauge_pressure(load, p); }
+  void set_velocity_filter(mechanics::CentralDifference::VelocityFilter) override {
+    throw std::logic_error("the distributed FE run has no contact (refused by check_fem_mpi_model)");
+  }
+  void set_body_force(std::vector<double> f) override {
+    if (!f.empty()) throw std::logic_error("the distributed FE run has no body forces (refused by check_fem_mpi_model)");
+  }
   // The observer sees the whole mesh: the owned values of every rank gathered (collective).
   void step(const Observer* observer) override {
     const auto t0 = std::chrono::steady_clock::now();

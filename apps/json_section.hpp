@@ -70,6 +70,21 @@ class Section {
     return out;
   }
 
+  // An array of numbers (absent: fallback); with size > 0 it must have exactly that many.
+  std::vector<double> numbers(const std::string& key, std::vector<double> fallback, std::size_t size = 0) {
+    seen_.insert(key);
+    if (!j_.contains(key)) return fallback;
+    const json& v = j_.at(key);
+    const std::string what = size ? "an array of " + std::to_string(size) + " numbers" : "an array of numbers";
+    if (!v.is_array() || (size && v.size() != size)) fail(key, "must be " + what);
+    std::vector<double> out;
+    for (const json& x : v) {
+      if (!x.is_number()) fail(key, "must be " + what);
+      out.push_back(x.get<double>());
+    }
+    return out;
+  }
+
   Section section(const std::string& key, bool required = false) {
     seen_.insert(key);
     static const json empty = json::object();

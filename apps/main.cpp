@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
   verify->add_flag("--full", full, "full resolution (not CI resolution)");
   verify->add_flag("--list", list, "list the cases and exit");
   verify->add_flag("--quiet", quiet, "no progress on stderr");
+  std::string part;
+  verify->add_option("--part", part, "run one part of a case that runs in parts (cases/<id>/ctest_parts.txt)");
 
   try {
     app.parse(argc, argv);
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
         for (const auto& c : verification::all_cases()) std::cout << c.id << "\t" << c.summary << "\n";
         return 0;
       }
-      return verification::run_cases(cases, verify_dir, full, quiet);
+      return verification::run_cases(cases, verify_dir, full, quiet, part);
     }
   } catch (const inflate_app::SceneError& e) {
     std::cerr << "inflate: bad input: " << e.what() << "\n";

@@ -24,6 +24,7 @@ namespace fs = std::filesystem;
 geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file) {
   const bool paper = s.preset == "paper";
   try {
+    if (s.shape == "file") return geometry::read_msh(s.file);
     if (s.shape == "disc") return geometry::make_disc(s.radius, s.edge_length);
     if (s.shape == "capped_cylinder") return geometry::make_capped_cylinder(s.radius, s.length, s.edge_length, s.structured);
     if (s.shape == "sphere") return geometry::make_sphere(s.radius, s.edge_length);
@@ -57,18 +58,6 @@ geometry::LensSection read_lens(Section& f) {
   return l;
 }
 
-std::vector<double> read_numbers(Section& f, const std::string& key, std::vector<double> fallback) {
-  if (!f.has(key)) return fallback;
-  const json& v = f.raw(key);
-  if (!v.is_array()) f.fail(key, "must be an array of numbers");
-  std::vector<double> out;
-  for (const json& x : v) {
-    if (!x.is_number()) f.fail(key, "must be an array of numbers");
-    out.push_back(x.get<double>());
-  }
-  return out;
-}
-
 int whole(Section& f, const std::string& key, int fallback) {
   const double v = f.number(key, fallback);
   if (v != std::floor(v)) f.fail(key, "must be a whole number");
@@ -91,8 +80,8 @@ std::vector<geometry::Vec3> build_folded(const geometry::Mesh& mesh, const MeshS
         p.radius = spec.radius;
         p.length = spec.length;
         p.links = whole(f, "links", p.links);
-        p.fold_positions = read_numbers(f, "fold_positions", {});
-        p.fold_angles_deg = read_numbers(f, "fold_angles_deg", p.fold_angles_deg);
+        p.fold_positions = f.numbers("fold_positions", {});
+        p.fold_angles_deg = f.numbers("fold_angles_deg", p.fold_angles_deg);
         p.section = read_lens(f);
         p.flatten_half_length = f.number("flatten_half_length", p.flatten_half_length);
         p.bend_radius = f.number("bend_radius", p.bend_radius);

@@ -136,16 +136,25 @@ void resolve_loads(Model& m) {
   }
 }
 
+// The nodes a group names: a node group, or else an element group's triangles' nodes (sorted).
+std::vector<int> nodes_of_group(const Model& m, const std::string& group, const std::string& key) {
+  const auto nodes = m.mesh.node_groups.find(group);
+  if (nodes != m.mesh.node_groups.end()) return nodes->second;
+  const auto elements = m.mesh.element_groups.find(group);
+  if (elements == m.mesh.element_groups.end())
+    throw SceneError(m.scene.file, key, "the mesh has no node or element group \"" + group + "\" (node groups: " +
+                                            names_of(m.mesh.node_groups) + "; element groups: " + names_of(m.mesh.element_groups) + ")");
+  std::set<int> set;
+  for (int t : elements->second) set.insert(m.mesh.triangles[t].begin(), m.mesh.triangles[t].end());
+  return {set.begin(), set.end()};
+}
+
 void resolve_supports(Model& m) {
   const Scene& sc = m.scene;
   m.fully_held.assign(m.mesh.num_nodes(), 0);
   for (std::size_t i = 0; i < sc.fixed.size(); ++i) {
     const FixedSpec& f = sc.fixed[i];
-    const auto it = m.mesh.node_groups.find(f.group);
-    if (it == m.mesh.node_groups.end())
-      throw SceneError(sc.file, "boundary.fixed[" + std::to_string(i) + "].group",
-                       "the mesh has no node group \"" + f.group + "\" (it has: " + names_of(m.mesh.node_groups) + ")");
-    for (int node : it->second) {
+    for (int node : nodes_of_group(m, f.group, "boundary.fixed[" + std::to_string(i) + "].group")) {
       for (int c = 0; c < 3; ++c)
         if (f.components[c]) m.fixed_dofs.push_back({node, c});
       if (f.components[0] && f.components[1] && f.components[2]) m.fully_held[node] = 1;
@@ -153,10 +162,27 @@ void resolve_supports(Model& m) {
   }
   for (std::size_t i = 0; i < sc.point_masses.size(); ++i) {
     const PointMassSpec& pm = sc.point_masses[i];
-    const auto it = m.mesh.node_groups.find(pm.group);
-    if (it == m.mesh.node_groups.end())
-      throw SceneError(sc.file, "point_masses[" + std::to_string(i) + "].group", "the mesh has no node group \"" + pm.group + "\"");
-    for (int node : it->second) m.point_masses.emplace_back(node, pm.mass / static_cast<double>(it->second.size()));
+    const std::vector<int> nodes = nodes_of_group(m, pm.group, "point_masses[" + std::to_string(i) + "].group");
+    for (int node : nodes) m.point_masses.emplace_back(node, pm.mass / static_cast<double>(nodes.size()));
+  }
+}
+
+void resolve_body_forces(Model& m) {
+  for (const BodyForceSpec& b : m.scene.body_forces) {
+    BodyForce f;
+    f.name = b.name;
+    f.acceleration = geometry::Vec3(b.acceleration[0], b.acceleration[1], b.acceleration[2]);
+    f.start_time = b.start_time;
+    f.end_time = b.end_time;
+    std::set<int> nodes;
+    if (b.groups.empty())
+      for (int i = 0; i < m.mesh.num_nodes(); ++i) nodes.insert(i);
+    for (const std::string& g : b.groups) {
+      const std::vector<int> v = nodes_of_group(m, g, b.name + ".groups");
+      nodes.insert(v.begin(), v.end());
+    }
+    f.nodes.assign(nodes.begin(), nodes.end());
+    m.body_forces.push_back(std::move(f));
   }
 }
 
@@ -197,10 +223,22 @@ Model assemble_model(const Scene& scene) {
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
   resolve_parts(m);
   resolve_supports(m);
+  resolve_body_forces(m);
   check_hinges(m);
   resolve_loads(m);
   check_contact(m);
   return m;
+}
+
+std::vector<double> body_force_at(const Model& model, const std::vector<double>& masses, double t) {
+  std::vector<double> f;
+  for (const BodyForce& b : model.body_forces) {
+    if (!b.active(t)) continue;
+    if (f.empty()) f.assign(3 * model.mesh.num_nodes(), 0.0);
+    for (int i : b.nodes)
+      for (int c = 0; c < 3; ++c) f[3 * i + c] += masses[i] * b.acceleration[c];
+  }
+  return f;
 }
 
 std::vector<double> contact_masses(const Model& model, std::vector<double> masses) {

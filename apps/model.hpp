@@ -27,6 +27,15 @@ struct LoadRegion {
   double gauge_at(double t) const { return schedule.at(t); }  // [Pa], prescribed loads
 };
 
+// A body acceleration resolved to its nodes (Scene::body_forces).
+struct BodyForce {
+  std::string name;
+  std::vector<int> nodes;  // sorted, unique
+  geometry::Vec3 acceleration = geometry::Vec3::Zero();  // [m/s^2]
+  double start_time = 0, end_time = 0;                     // [s]
+  bool active(double t) const { return t >= start_time && t < end_time; }
+};
+
 struct Model {
   Scene scene;                                   // the scene as read; contact.skin/stiffness as given
   geometry::Mesh mesh;                           // reference (rest lengths, masses)
@@ -37,6 +46,7 @@ struct Model {
   std::vector<std::array<int, 2>> fixed_dofs;    // (node, component) held
   std::vector<char> fully_held;                  // #nodes: 1 where all three dofs are held
   std::vector<std::pair<int, double>> point_masses;  // (node, mass [kg]): each group's mass split equally
+  std::vector<BodyForce> body_forces;            // gravity and pushes
 
   // Prescribed loads (no gas) / gas-coupled loads (load k is compartment k).
   bool gas_coupled() const { return scene.has_gas; }
@@ -47,6 +57,10 @@ struct Model {
   std::vector<double> reference_flat() const;
   std::vector<double> initial_flat() const;
 };
+
+// The body force at time t, f_i = m_i sum_k a_k over the forces active at t (#nodes*3 [N]; empty
+// if none acts); masses #nodes [kg] with the point masses.
+std::vector<double> body_force_at(const Model& model, const std::vector<double>& masses, double t);
 
 // Builds the mesh and fold, resolves parts, loads, fixed groups, point masses, hinges and gas
 // compartments; throws SceneError naming the key.

@@ -114,6 +114,16 @@ class RunLoop {
       contact_params_ = contact_parameters(model_, masses, dt);
       contact_ = std::make_unique<contact::ContactModel>(model_.mesh, contact_params_);
       contact_->set_masses(contact_masses(model_, masses));
+      // No layer passes through another: the continuous-collision filter on every step
+      // (contact/README.md §7), its figures summed for summary.json.
+      if (contact_params_.separation > 0) {
+        contact::ContactModel* cm = contact_.get();
+        FilterTotals* totals = &filter_totals_;
+        solver_.set_velocity_filter([cm, totals](const double* x, double* v, double dt) {
+          const contact::FilterStats& fs = cm->filter_velocities(x, v, dt);
+          totals->add(fs);
+        });
+      }
     }
     // Their work is booked together as contact_work.
     if (contact_ || !hinges_.empty()) {
@@ -144,6 +154,10 @@ class RunLoop {
     summary_["strain_measure"] = mechanics::to_string(sc_.membrane.strain);
     summary_["wrinkling"] = mechanics::to_string(sc_.membrane.wrinkling);
     summary_["parts"] = model_.part_names;
+    if (!model_.body_forces.empty()) {
+      summary_["body_forces"] = nlohmann::json::array();
+      for (const BodyForce& b : model_.body_forces) summary_["body_forces"].push_back(b.name);
+    }
     summary_["nodes"] = model_.mesh.num_nodes();
     summary_["triangles"] = model_.mesh.num_triangles();
     summary_["damping_alpha"] = sc_.damping_alpha;
@@ -197,15 +211,27 @@ class RunLoop {
       for (std::size_t k = 0; k < model_.loads.size(); ++k) gauges_[k] = model_.loads[k].gauge_at(t);
     }
     for (std::size_t k = 0; k < model_.loads.size(); ++k) solver_.set_gauge_pressure(static_cast<int>(k), gauges_[k]);
+    apply_body_forces(t);
     return true;
+  }
+
+  // The dead loads, handed to the solver again only when one switches on or off.
+  void apply_body_forces(double t) {
+    std::vector<char> active(model_.body_forces.size());
+    for (std::size_t k = 0; k < active.size(); ++k) active[k] = model_.body_forces[k].active(t);
+    if (active == body_active_) return;
+    body_active_ = std::move(active);
+    solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
   }
 
   // One step, observed on history, output and steady-check steps and at the end.
   void step(long s) {
-    const bool observe = s % history_every_ == 0 || s % output_every_ == 0 || s == n_steps_ ||
+    const bool observe = options_.on_step || s % history_every_ == 0 || s % output_every_ == 0 || s == n_steps_ ||
                          (steady_ && s % mechanics::SteadyRule::interval == 0);
     solver_.step(observe ? &observer_ : nullptr);
     if (!observe && solver_.non_finite()) solver_.step(&observer_);  // catch a blow-up between samples
+    // The closest approach of every step, not only of the observed ones (the forces of x_n).
+    if (contact_) max_penetration_ = std::max(max_penetration_, contact_->stats().max_penetration);
   }
 
   bool loads_fully_applied(double t) const {
@@ -227,6 +253,11 @@ class RunLoop {
     if (v.step % history_every_ == 0 || final_step) write_history_row(v, umax);
     const bool diverged = check_divergence(v);
     if (!diverged && !final_step) check_steady(v, umax, vmax);
+    if (options_.on_step && status_ == "finished" &&
+        !options_.on_step(StepContext{v, eb, solver_.node_masses(), contact_ ? &contact_->stats() : nullptr, final_step})) {
+      status_ = "stopped";
+      message_ = "stopped by the caller at t = " + std::to_string(v.time) + " s (step " + std::to_string(v.step) + ")";
+    }
     const bool last = final_step || status_ != "finished";
     if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last) && std::isfinite(eb.kinetic))
       write_state(v);
@@ -241,7 +272,6 @@ class RunLoop {
       volumes_[k] = mechanics::enclosed_volume(model_.loads[k].surface, v.x);
       v_total += volumes_[k];
     }
-    if (contact_) max_penetration_ = std::max(max_penetration_, contact_->stats().max_penetration);
     if (!root_) return;
     hist_ << v.time << "," << v.step << "," << eb.kinetic << "," << eb.strain << "," << eb.external_work << ","
           << eb.damping_dissipation << "," << eb.balance_error() << "," << (gauges_.empty() ? 0.0 : gauges_[0]) << ","
@@ -315,7 +345,7 @@ class RunLoop {
     const double wall = std::chrono::duration<double>(clock::now() - wall0_).count();
     const mechanics::EnergyBook& eb = solver_.energy();
     RunResult result;
-    result.complete = status_ != "diverged";
+    result.complete = status_ != "diverged" && status_ != "stopped";
     result.status = status_;
     if (final_positions_.empty()) {
       const double* x = solver_.positions();
@@ -350,7 +380,19 @@ class RunLoop {
     if (contact_) {
       s["contact_stiffness"] = contact_params_.stiffness;
       s["contact_thickness"] = contact_params_.thickness;
-      s["contact_max_penetration_sampled"] = max_penetration_;
+      // over every step: max (h* - |d|) / h* of the active pairs, and the smallest gap / h*
+      s["contact_max_penetration"] = max_penetration_;
+      s["contact_min_gap_over_thickness"] = 1 - max_penetration_;
+      if (contact_params_.separation > 0) {
+        s["contact_filter_separation"] = contact_params_.separation;
+        s["contact_filter_steps_acting"] = filter_totals_.steps_acting;
+        s["contact_filter_flagged_pairs"] = filter_totals_.flagged_pairs;
+        s["contact_filter_impulses"] = filter_totals_.impulses;
+        s["contact_filter_frozen_nodes"] = filter_totals_.frozen_nodes;
+        s["contact_filter_candidate_rebuilds"] = filter_totals_.rebuilds;
+        s["contact_filter_kinetic_change"] = filter_totals_.kinetic_change;
+        s["contact_filter_wall_time_s"] = filter_totals_.seconds;
+      }
     }
     if (gas_) gas_->add_summary(s);
     solver_.add_final_summary(s);
@@ -384,8 +426,23 @@ class RunLoop {
   HingeSet hinges_;
   std::unique_ptr<contact::ContactModel> contact_;
   contact::ContactParams contact_params_;
+  // The continuous-collision filter over the run.
+  struct FilterTotals {
+    long steps_acting = 0, flagged_pairs = 0, impulses = 0, frozen_nodes = 0, rebuilds = 0;
+    double kinetic_change = 0, seconds = 0;
+    void add(const contact::FilterStats& f) {
+      steps_acting += f.flagged_pairs > 0;
+      flagged_pairs += f.flagged_pairs;
+      impulses += f.impulses;
+      frozen_nodes += f.frozen_nodes;
+      rebuilds += f.candidates_rebuilt;
+      kinetic_change += f.kinetic_change;
+      seconds += f.seconds;
+    }
+  } filter_totals_;
   std::optional<mechanics::SteadyRule> steady_;
   std::vector<double> gauges_, volumes_;                 // per load [Pa], [m^3]
+  std::vector<char> body_active_;                        // per body force: on at the last step
   const std::vector<int>* tip_ = nullptr;                // end-rim nodes (tubes)
   std::vector<std::pair<std::string, int>> probes_;      // single-node groups (the disc's centre)
   long n_steps_ = 0, output_every_ = 1, history_every_ = 1;

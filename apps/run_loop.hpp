@@ -9,6 +9,7 @@
 // DIR/summary.json, optionally DIR/states.dxf (deformed positions, one layer per state).
 
 #include "apps/model.hpp"
+#include "contact/contact_model.hpp"
 #include "geometry/vtu_writer.hpp"
 #include "mechanics/central_difference.hpp"
 
@@ -36,6 +37,10 @@ class SolverAdapter {
   virtual bool supports_extra_forces() const { return true; }  // contact, hinge couples
   virtual void set_extra_forces(ExtraForces fn) = 0;
   virtual void set_gauge_pressure(int load, double p) = 0;     // load k of Model::loads [Pa]
+  // The dead load (gravity, pushes) from now on (#nodes*3 [N], empty = none), booked as external work.
+  virtual void set_body_force(std::vector<double> f) = 0;
+  // Changes v_{n+1/2} after each velocity update (the contact model's continuous-collision filter).
+  virtual void set_velocity_filter(mechanics::CentralDifference::VelocityFilter filter) = 0;
   // One step; the observer (if set) sees the whole mesh's state at t_n (x_n, v_{n-1/2}, v_{n+1/2}).
   virtual void step(const Observer* observer) = 0;
   virtual const mechanics::EnergyBook& energy() const = 0;     // at t_n of the last step
@@ -64,6 +69,15 @@ class SolverAdapter {
   const Model& model_;
 };
 
+// What a per-step observer (RunOptions::on_step) sees at t_n.
+struct StepContext {
+  const mechanics::StepView& view;          // x_n, v_{n-1/2}, v_{n+1/2}
+  const mechanics::EnergyBook& energy;      // at t_n
+  const std::vector<double>& masses;        // #nodes [kg], with the point masses
+  const contact::ContactStats* contact;     // of the last force evaluation (null: no contact)
+  bool final_step;                          // the last step of the run
+};
+
 struct RunOptions {
   bool quiet = false;
   // Adds keys to summary.json at the end of a complete run (e.g. an exact solution to compare with).
@@ -71,11 +85,14 @@ struct RunOptions {
   // Called with each written state (time [s], #nodes*3 positions [m]), e.g. to check invariants
   // on every state a user will see.
   std::function<void(double time, const double* x)> on_state;
+  // Called at every step (every step is then observed), after the loop's own checks; returning
+  // false stops the run (status "stopped", complete: false), e.g. a study that has seen enough.
+  std::function<bool(const StepContext&)> on_step;
 };
 
 struct RunResult {
   bool complete = false;
-  std::string status;  // "finished", "steady", "diverged"
+  std::string status;  // "finished", "steady", "diverged", "stopped" (by RunOptions::on_step)
   nlohmann::json summary;
   std::vector<double> final_positions;  // #nodes*3 [m]: the last observed state (t = time_reached)
 };

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -15,12 +16,27 @@
 
 namespace inflate_app {
 
+namespace fs = std::filesystem;
+
 MeshSpec parse_mesh_section(Section& m) {
   MeshSpec spec;
   spec.shape = m.text("shape", "", true);
-  static const std::set<std::string> shapes = {"disc", "capped_cylinder", "sphere", "tube", "torus", "reflector"};
+  static const std::set<std::string> shapes = {"disc", "capped_cylinder", "sphere", "tube", "torus", "reflector", "file"};
   if (!shapes.count(spec.shape))
-    m.fail("shape", "\"" + spec.shape + "\" is not a shape (disc, capped_cylinder, sphere, tube, torus, reflector)");
+    m.fail("shape", "\"" + spec.shape + "\" is not a shape (disc, capped_cylinder, sphere, tube, torus, reflector, file)");
+  if (spec.shape == "file") {
+    // A triangle mesh of the user's (.msh, read by geometry::read_msh): physical surfaces are
+    // element groups, physical curves node groups. The path is relative to the scene's folder.
+    const std::string name = m.text("file", "", true);
+    if (name.empty()) m.fail("file", "must name a .msh file");
+    fs::path path(name);
+    if (path.is_relative()) path = fs::path(m.file()).parent_path() / path;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) m.fail("file", "\"" + path.string() + "\" is not a readable file");
+    spec.file = fs::absolute(path).lexically_normal().string();
+    m.finish();
+    return spec;
+  }
   spec.preset = m.text("preset", "");
   if (!spec.preset.empty() && spec.preset != "paper") m.fail("preset", "\"" + spec.preset + "\" is not a preset (paper)");
   const bool paper = spec.preset == "paper";
@@ -211,6 +227,7 @@ contact::ContactParams parse_contact_section(Section& m) {
   if (rings != std::floor(rings)) m.fail("exclude_rings", "must be a whole number");
   c.exclude_rings = static_cast<int>(rings);
   c.cell_factor = m.number("cell_factor", c.cell_factor);
+  c.separation = m.number("separation", c.separation);
   // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); default (-1) set by
   // the model from the mesh: max(0.5 h*, mean edge / 4).
   c.skin = m.number("skin", -1.0);
@@ -265,6 +282,35 @@ std::vector<PointMassSpec> parse_point_masses(Section& top) {
   return masses;
 }
 
+std::vector<BodyForceSpec> parse_body_forces(Section& top) {
+  std::vector<BodyForceSpec> forces;
+  auto acceleration = [](Section& s, const std::string& key) {
+    const std::vector<double> a = s.numbers(key, {}, 3);
+    for (double c : a)
+      if (!std::isfinite(c)) s.fail(key, "must be finite");
+    return std::array<double, 3>{a[0], a[1], a[2]};
+  };
+  if (top.has("gravity")) {
+    BodyForceSpec g;
+    g.name = "gravity";
+    g.acceleration = acceleration(top, "gravity");
+    forces.push_back(g);
+  }
+  for_each_object(top, "body_forces", "{acceleration, groups, start_time, end_time}", [&](Section& b, std::size_t i) {
+    BodyForceSpec f;
+    f.name = "body_forces[" + std::to_string(i) + "]";
+    if (!b.has("acceleration")) b.fail("acceleration", "is required (an array of 3 numbers [m/s^2])");
+    f.acceleration = acceleration(b, "acceleration");
+    f.groups = b.strings("groups");
+    f.start_time = b.number("start_time", 0);
+    require_non_negative(b, "start_time", f.start_time);
+    f.end_time = b.number("end_time", std::numeric_limits<double>::infinity());
+    if (!(f.end_time > f.start_time)) b.fail("end_time", "must be after start_time");
+    forces.push_back(f);
+  });
+  return forces;
+}
+
 TimeSpec parse_time_section(Section& m, double damping_alpha) {
   TimeSpec t;
   t.end = m.required_number("end");
@@ -313,6 +359,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     Section m = top.section("mesh", true);
     sc.mesh = parse_mesh_section(m);
   }
+  // DIR/scene.json reruns from any folder: the mesh file as an absolute path.
+  if (sc.mesh.shape == "file") sc.source["mesh"]["file"] = sc.mesh.file;
   if (top.has("fold")) {
     sc.fold = top.raw("fold");
     if (!sc.fold.is_object()) top.fail("fold", "must be an object");
@@ -345,6 +393,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     sc.hinges = parse_drives_section(d, top.has("gas"));
   }
   sc.point_masses = parse_point_masses(top);
+  sc.body_forces = parse_body_forces(top);
   {
     Section m = top.section("damping");
     sc.damping_alpha = m.number("alpha", 0);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,7 +33,8 @@ class SceneError : public std::runtime_error {
 };
 
 struct MeshSpec {
-  std::string shape;       // disc | capped_cylinder | sphere | tube | torus | reflector
+  std::string shape;       // disc | capped_cylinder | sphere | tube | torus | reflector | file
+  std::string file;        // shape "file": a triangle .msh (absolute; given relative to the scene)
   std::string preset;      // "" or "paper" (tube 5x6 open, torus 24x6, reflector 8 rings x 24)
   double radius = 0;       // [m] (disc, cylinder, sphere, tube)
   double length = 0;       // [m] (capped_cylinder, tube)
@@ -110,6 +112,18 @@ struct PointMassSpec {
   double mass = 0;
 };
 
+// A body acceleration on a set of nodes, f_i = m_i a (m_i the node's lumped mass with its point
+// masses), acting for start_time <= t < end_time: gravity, or a push. "gravity": [gx, gy, gz] is
+// one over every node for the whole run.
+struct BodyForceSpec {
+  std::string name;                 // "gravity" or body_forces[k]
+  std::vector<std::string> groups;  // node or element groups (the nodes of their triangles); empty = every node
+  std::array<double, 3> acceleration{0, 0, 0};  // [m/s^2]
+  double start_time = 0;                          // [s]
+  double end_time = std::numeric_limits<double>::infinity();  // [s]
+  bool active(double t) const { return t >= start_time && t < end_time; }
+};
+
 struct Scene {
   std::string file;  // path it was read from (for messages)
   nlohmann::json source;  // the scene as read: written to DIR/scene.json, so every run can be rerun
@@ -127,6 +141,7 @@ struct Scene {
   contact::ContactParams contact;    // stiffness 0 in the scene = automatic (apps::contact_parameters)
   std::vector<HingeSpec> hinges;
   std::vector<PointMassSpec> point_masses;
+  std::vector<BodyForceSpec> body_forces;  // "gravity" first, then "body_forces"
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
   TimeSpec time;
@@ -151,6 +166,7 @@ std::vector<FixedSpec> parse_boundary_section(Section& m);
 contact::ContactParams parse_contact_section(Section& m);
 std::vector<HingeSpec> parse_drives_section(Section& d, bool has_gas);
 std::vector<PointMassSpec> parse_point_masses(Section& top);
+std::vector<BodyForceSpec> parse_body_forces(Section& top);
 TimeSpec parse_time_section(Section& m, double damping_alpha);
 OutputSpec parse_output_section(Section& m, double end_time);
 

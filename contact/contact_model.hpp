@@ -82,6 +82,17 @@ struct ContactStats {
   int active_pairs() const { return point_triangle_pairs + edge_edge_pairs + point_edge_pairs + point_point_pairs; }
 };
 
+// Figures of the last filter_velocities() call.
+struct FilterStats {
+  int flagged_pairs = 0;    // pairs of the first pass that could come within their floor
+  int impulses = 0;         // inelastic impulses applied (all passes)
+  int passes = 0;           // impulse passes (0: nothing flagged)
+  int frozen_nodes = 0;     // nodes stopped by the last-resort fallback
+  bool candidates_rebuilt = false;  // the step reached beyond the stored candidate list
+  double kinetic_change = 0;  // change of 1/2 m v.v of v_{n+1/2} by the filter [J], <= 0
+  double seconds = 0;
+};
+
 class ContactModel {
  public:
   // mesh: triangles and node count (positions unused). Throws std::invalid_argument for bad
@@ -99,6 +110,18 @@ class ContactModel {
   // null: zero velocity, so no damping and no friction). Updates stats() and active_pairs().
   // Throws std::logic_error if damping_ratio > 0, v is given and set_masses was not called.
   void add_forces(const double* x, const double* v, double* f);
+
+  // Continuous-collision velocity filter (contact/README.md §7): x = x_n, the positions of the
+  // last add_forces() call, v = v_{n+1/2} (#nodes*3, changed in place), dt [s]. Afterwards no
+  // point-triangle or edge-edge candidate pair (the exclusions of the penalty apply) comes closer
+  // than its floor min(separation h*, d_n / 2) anywhere on the straight step x_n -> x_n + dt v,
+  // d_n its distance at x_n: flagged pairs (conservative advancement over the step) receive
+  // inelastic normal impulses that keep linear and angular momentum, and pairs still flagged
+  // after max_passes have their nodes stopped (v = 0: x_{n+1} = x_n, which was clear).
+  // Needs set_masses. No-op (returns at once) if params().separation == 0.
+  const FilterStats& filter_velocities(const double* x, double* v, double dt);
+  const FilterStats& filter_stats() const { return filter_stats_; }
+  static constexpr int max_filter_passes = 8;
 
   // Forces a rebuild of the candidate list at the next add_forces() call (needed only if the
   // caller wants a rebuild for its own reasons; the skin criterion is checked every call).
@@ -182,6 +205,16 @@ class ContactModel {
   long rebuilds_ = 0;
   std::vector<ActivePair> active_;
   ContactStats stats_;
+  // velocity filter (velocity_filter.cpp)
+  template <class Visit>
+  void for_each_unsafe(const double* x, const double* u, Visit visit);
+  double filter_separation_ = 0;        // xi = separation h* [m]
+  std::vector<double> step_;            // #nodes*3 dt v (the step) of the filter [m]
+  std::vector<double> step_len_;        // #nodes |step| [m]
+  std::vector<char> frozen_;            // #nodes
+  std::vector<double> scratch_velocity_;  // v before the filter (when it acts)
+  std::vector<std::array<int, 2>> unsafe_;  // (kind 0 pt / 1 ee, candidate index)
+  FilterStats filter_stats_;
 };
 
 }  // namespace contact

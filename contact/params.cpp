@@ -43,6 +43,7 @@ void ContactParams::validate() const {
   if (exclude_rings < 0) bad("exclude_rings", "must be >= 0", exclude_rings);
   if (!(cell_factor > 0) || !std::isfinite(cell_factor)) bad("cell_factor", "must be > 0 and finite", cell_factor);
   if (!(skin >= 0) || !std::isfinite(skin)) bad("skin", "must be >= 0 and finite", skin);
+  if (!(separation >= 0 && separation < 1)) bad("separation", "must be in [0, 1)", separation);
 }
 
 double default_stiffness(double e, double t, double a, double l) {

@@ -54,6 +54,13 @@ struct ContactParams {
   // rebuilding every call (same candidates and active pairs, forces equal up to summation
   // order). Recommended: recommended_skin(h*) = 0.5 h*.
   double skin = 0;
+  // [-], in [0, 1): floor of the continuous-collision velocity filter
+  // (ContactModel::filter_velocities, contact/README.md §7) as a fraction of h*: no candidate
+  // pair may come closer than separation h* (d_n / 2 for a pair already inside) during a step.
+  // 0 (default): no filter. 0.1 guarantees that no two non-adjacent triangles ever touch, at
+  // the price measured in contact/README.md §7 (not yet the default: on the folded tube it
+  // still stops nodes where sliding contact inside the floor cannot be certified).
+  double separation = 0;
 
   // Throws std::invalid_argument "contact.<key>: <problem> (got <value>)" for the first
   // out-of-range value.

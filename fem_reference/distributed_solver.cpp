@@ -328,15 +328,17 @@ void DistributedExplicitSolver::step(const std::function<void(const mechanics::S
   // The shared kernel of Eq 11 (mechanics/central_difference.hpp) on the owned dofs; the energy
   // sums of the ranks are added.
   const double* m = d.mass.begin();
+  const bool first = !d.started;
   mechanics::StepSums local = mechanics::central_difference_velocities(
       static_cast<std::size_t>(n), d.f.begin(), d.f_ext.begin(), nullptr, d.inv_mass.begin(),
       [m](std::size_t i) { return m[i]; }, d.v.begin(), d.v_new.begin(), d.dt, d.alpha, !d.started);
   d.started = true;
-  const double sums[4] = {local.kinetic2, local.kinetic2_balance, local.power_ext, local.power_extra};
-  double all[4];
-  dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(sums, 4), d.comm, dealii::ArrayView<double>(all, 4));
-  const mechanics::StepSums total{all[0], all[1], all[2], all[3]};
-  mechanics::book_step(d.energy, total, d.dt, d.alpha);
+  const double sums[8] = {local.kinetic2, local.kinetic2_balance, local.ext_old,     local.ext_new,
+                          local.extra_old, local.extra_new,        local.damping_old, local.damping_new};
+  double all[8];
+  dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(sums, 8), d.comm, dealii::ArrayView<double>(all, 8));
+  const mechanics::StepSums total{all[0], all[1], all[2], all[3], all[4], all[5], all[6], all[7]};
+  mechanics::book_step(d.energy, total, d.dt, d.alpha, first, first);
   if (!std::isfinite(total.kinetic2)) d.local_non_finite = true;  // a sum over every dof of every rank
   if (observer) {
     d.energy.strain = sum_all(d.model->strain_energy(d.x.begin()), d.comm);

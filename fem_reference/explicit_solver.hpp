@@ -22,6 +22,10 @@ class ExplicitSolver {
   void fix_dof(int node, int component) { cd_.fix_dof(node, component); }  // the dof is held
   // [kg], before the first step (e.g. a tip fitting)
   void add_node_mass(int node, double mass) { cd_.add_node_mass(node, mass); }
+  // A dead load (#nodes*3 [N], empty = none), e.g. gravity: mechanics::CentralDifference::set_body_force.
+  void set_body_force(std::vector<double> f) { cd_.set_body_force(std::move(f)); }
+  // mechanics::CentralDifference::set_velocity_filter (the contact model's continuous-collision filter).
+  void set_velocity_filter(mechanics::CentralDifference::VelocityFilter fn) { cd_.set_velocity_filter(std::move(fn)); }
   // Returns its index k; load outlives this.
   int add_pressure(const PressureLoad* load, double gauge_pressure);  // [Pa]
   void set_gauge_pressure(int k, double p) { loads_[k].second = p; }

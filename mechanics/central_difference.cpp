@@ -12,12 +12,26 @@ double EnergyBook::relative_balance_error() const {
   return std::abs(balance_error()) / scale;
 }
 
-void book_step(EnergyBook& book, const StepSums& s, double dt, double alpha) {
+// m (v_{n+1/2} - v_{n-1/2}) = dt (F_n - alpha m v_n) dotted with v_{n+1/2} and summed with the
+// same at n+1 gives K_b(n+1) - K_b(n) = 1/2 dt (F_n + F_{n+1}) . v_{n+1/2} - (damping alike): the
+// trapezoid works make the balance an identity of the scheme (papers/derivations.md §3b).
+void book_step(EnergyBook& book, const StepSums& s, double dt, double alpha, bool first, bool restart) {
   book.kinetic = 0.5 * s.kinetic2;
   book.kinetic_balance = 0.5 * s.kinetic2_balance;
-  book.damping_dissipation += alpha * s.kinetic2 * dt;  // c v_n . v_n dt with c = alpha m
-  book.external_work += s.power_ext * dt;
-  book.contact_work += s.power_extra * dt;
+  if (first) {
+    book.initial_kinetic_balance = book.kinetic_balance;
+  } else if (restart) {
+    book.external_work += 2 * book.carry_external;
+    book.contact_work += 2 * book.carry_contact;
+    book.damping_dissipation += 2 * book.carry_damping;
+  } else {
+    book.external_work += book.carry_external + 0.5 * dt * s.ext_old;
+    book.contact_work += book.carry_contact + 0.5 * dt * s.extra_old;
+    book.damping_dissipation += book.carry_damping + 0.5 * dt * alpha * s.damping_old;
+  }
+  book.carry_external = 0.5 * dt * s.ext_new;
+  book.carry_contact = 0.5 * dt * s.extra_new;
+  book.carry_damping = 0.5 * dt * alpha * s.damping_new;
 }
 
 CentralDifference::CentralDifference(std::vector<double> masses, std::vector<double> x0, double dt, double alpha)
@@ -48,15 +62,52 @@ void CentralDifference::add_node_mass(int node, double mass) {
     if (inv_mass_[3 * node + c] != 0) inv_mass_[3 * node + c] = 1.0 / mass_[node];
 }
 
+void CentralDifference::set_body_force(std::vector<double> f) {
+  if (!f.empty() && f.size() != x_.size())
+    throw std::invalid_argument("set_body_force: " + std::to_string(f.size()) + " entries for " +
+                                std::to_string(x_.size()) + " dofs");
+  f_body_ = std::move(f);
+}
+
 void CentralDifference::update_velocities(bool use_extra) {
-  const bool start = !started_ || restart_;
-  const StepSums s = central_difference_velocities(
+  for (std::size_t i = 0; i < f_body_.size(); ++i) f_ext_[i] += f_body_[i];
+  const bool start = !started_ || restart_, first = !started_;
+  StepSums s = central_difference_velocities(
       x_.size(), f_int_.data(), f_ext_.data(), use_extra ? f_extra_.data() : nullptr, inv_mass_.data(),
       [this](std::size_t i) { return mass_[i / 3]; }, v_old_.data(), v_new_.data(), dt_, alpha_, start);
+  if (filter_) apply_filter(s, use_extra);
   started_ = true;
   restart_ = false;
-  book_step(energy_, s, dt_, alpha_);
+  book_step(energy_, s, dt_, alpha_, first, start);
   if (!std::isfinite(s.kinetic2)) non_finite_ = true;  // a sum over every dof: any NaN or inf shows
+}
+
+// The filter's change dv of v_{n+1/2} on a dof is the extra force f = m dv / gain of this step
+// (v_{n+1/2} = keep v_{n-1/2} + gain (F + f) / m, gain = dt / (1 + alpha dt / 2)): its
+// contributions to the step sums are redone for the changed dofs only.
+void CentralDifference::apply_filter(StepSums& s, bool use_extra) {
+  v_unfiltered_ = v_new_;
+  filter_(x_.data(), v_new_.data(), dt_);
+  const double gain = dt_ / (1 + 0.5 * alpha_ * dt_);
+  for (std::size_t i = 0; i < v_new_.size(); ++i) {
+    const double vn = v_unfiltered_[i], vf = v_new_[i];
+    if (vf == vn) continue;
+    if (inv_mass_[i] == 0) {  // a held dof stays held
+      v_new_[i] = vn;
+      continue;
+    }
+    const double m = mass_[i / 3], vo = v_old_[i];
+    const double f = m * (vf - vn) / gain, fe = use_extra ? f_extra_[i] : 0.0;
+    const double mid = 0.5 * (vo + vn), midf = 0.5 * (vo + vf);
+    s.kinetic2 += m * (midf * midf - mid * mid);
+    s.kinetic2_balance += m * vo * (vf - vn);
+    s.ext_new += f_ext_[i] * (vf - vn);
+    s.extra_old += f * vo;
+    s.extra_new += (fe + f) * vf - fe * vn;
+    s.damping_old += m * (midf - mid) * vo;
+    s.damping_new += m * (midf * vf - mid * vn);
+    if (use_extra) f_extra_[i] = fe + f;  // seen by relative_residual
+  }
 }
 
 StepView CentralDifference::view() const {

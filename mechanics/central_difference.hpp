@@ -14,12 +14,14 @@
 // v_{-1/2} = -dt/2 F_0/m.
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace mechanics {
 
 // Energies [J] at time t_n. The balance kinetic_balance + strain + dissipated - external_work -
-// contact_work - initial strain energy is zero up to the O(dt^2) error of the scheme.
+// contact_work - initial strain - initial kinetic_balance is zero to round-off for linear forces
+// and to the O(dt^2) error of the scheme otherwise (papers/derivations.md §3b).
 struct EnergyBook {
   double kinetic = 0;              // 1/2 m v_n.v_n, v_n = (v_{n-1/2} + v_{n+1/2})/2: the kinetic energy
   // 1/2 m v_{n-1/2}.v_{n+1/2}: the kinetic part of the energy that central differences conserve
@@ -29,24 +31,33 @@ struct EnergyBook {
   // `kinetic` then drifts by ~10 % although the motion is right.
   double kinetic_balance = 0;
   double strain = 0;               // strain energy at x_n (set by the solver when observed)
-  double external_work = 0;        // work of pressure (and other external) forces since t_0
-  double damping_dissipation = 0;  // energy removed by c = alpha m since t_0
+  // Works from x_0 to x_n, each step's by the trapezoid rule, 1/2 (F_k + F_{k+1}) . (x_{k+1} - x_k):
+  // the companion of kinetic_balance, with which the balance is an identity of the scheme.
+  double external_work = 0;        // of pressure and other external (body) forces
+  double damping_dissipation = 0;  // removed by c = alpha m
   double initial_strain = 0;       // strain energy at t_0 (non-zero for folded states)
-  double contact_work = 0;         // work of the extra (contact, hinge) forces since t_0: minus
-                                   // the penalty energy stored and the contact damping dissipated
+  double initial_kinetic_balance = 0;  // at t_0: -1/8 m (dt F_0/m)^2 from the start v_{-1/2} = -dt F_0/2m
+  double contact_work = 0;         // of the extra (contact, hinge) forces: minus the penalty energy
+                                   // stored and the contact damping dissipated
+  // The first half of the last step's trapezoid, 1/2 dt F_n . v_{n+1/2} (and the damping's), [J]:
+  // booked with the next step.
+  double carry_external = 0, carry_contact = 0, carry_damping = 0;
   double balance_error() const {
-    return kinetic_balance + strain + damping_dissipation - external_work - contact_work - initial_strain;
+    return kinetic_balance + strain + damping_dissipation - external_work - contact_work - initial_strain -
+           initial_kinetic_balance;
   }
   // |balance error| relative to the largest energy that has entered the system.
   double relative_balance_error() const;
 };
 
 // Sums of one velocity update over a range of dofs (a distributed solver adds them over ranks).
+// "old"/"new": dotted with v_{n-1/2} / v_{n+1/2}, the halves of the trapezoid rule.
 struct StepSums {
   double kinetic2 = 0;          // sum m v_n.v_n
   double kinetic2_balance = 0;  // sum m v_{n-1/2}.v_{n+1/2}
-  double power_ext = 0;         // F_ext . v_n [W]
-  double power_extra = 0;       // F_extra . v_n [W]
+  double ext_old = 0, ext_new = 0;          // F_ext,n . v_{n-+1/2} [W]
+  double extra_old = 0, extra_new = 0;      // F_extra,n . v_{n-+1/2} [W]
+  double damping_old = 0, damping_new = 0;  // sum m v_n . v_{n-+1/2} (x alpha: the damping power) [W s]
 };
 
 // The per-dof kernel of Eq 11 over dofs [0, ndof): v_new = keep v_old + gain F/m (0 on held dofs,
@@ -71,14 +82,21 @@ StepSums central_difference_velocities(std::size_t ndof, const double* f_int, co
     const double m = mass_of_dof(i);
     s.kinetic2 += m * vmid * vmid;
     s.kinetic2_balance += m * v_old[i] * v_new[i];
-    s.power_ext += f_ext[i] * vmid;
-    s.power_extra += fe * vmid;
+    s.ext_old += f_ext[i] * v_old[i];
+    s.ext_new += f_ext[i] * v_new[i];
+    s.extra_old += fe * v_old[i];
+    s.extra_new += fe * v_new[i];
+    s.damping_old += m * vmid * v_old[i];
+    s.damping_new += m * vmid * v_new[i];
   }
   return s;
 }
 
-// Books one step's sums [J]: kinetic energies at t_n, dissipation and work over dt.
-void book_step(EnergyBook& book, const StepSums& sums, double dt, double alpha);
+// Books one step's sums [J]: kinetic energies at t_n, and the works and dissipation of the step
+// from x_{n-1} to x_n completed (the trapezoid's second half). first: the run's first step (the
+// initial kinetic_balance is kept); restart: the velocities were reset (first step or kinetic
+// damping), so the step to x_n is closed with the left rule (twice its first half).
+void book_step(EnergyBook& book, const StepSums& sums, double dt, double alpha, bool first, bool restart);
 
 // The state at time t_n handed to an observer (output, history) before x advances.
 struct StepView {
@@ -102,6 +120,15 @@ class CentralDifference {
 
   void fix_dof(int node, int component);  // component 0,1,2 = x,y,z; the position is held
   void add_node_mass(int node, double mass);  // [kg], before the first step
+  // A dead load held until changed, e.g. gravity m_i g (#nodes*3 [N]; empty = none): added to the
+  // solver's f_ext at every step, so that its work is booked as external_work.
+  void set_body_force(std::vector<double> f);
+  // A velocity filter run after each velocity update, before the positions advance: it may
+  // change v_{n+1/2} in place given x_n and dt (e.g. the continuous-collision filter of the
+  // contact model). A change dv on a dof is booked as the force m dv (1 + alpha dt/2)/dt of that
+  // step in the extra forces (contact_work), so that the energy book stays an identity.
+  using VelocityFilter = std::function<void(const double* x, double* v, double dt)>;
+  void set_velocity_filter(VelocityFilter filter) { filter_ = std::move(filter); }
   // Kinetic damping (dynamic relaxation): the next step starts again from rest at x_n, with the
   // start of the corrected Eq 12 (all velocities set to zero first).
   void restart_from_rest() { restart_ = true; }
@@ -140,9 +167,13 @@ class CentralDifference {
   double relative_residual() const;
 
  private:
+  void apply_filter(StepSums& s, bool use_extra);
   std::vector<double> mass_;      // #nodes
   std::vector<double> inv_mass_;  // #nodes*3, 0 on fixed dofs
   std::vector<double> x_, v_old_, v_new_, f_int_, f_ext_, f_extra_;
+  std::vector<double> f_body_;    // #nodes*3 or empty
+  VelocityFilter filter_;
+  std::vector<double> v_unfiltered_;  // v_{n+1/2} before the filter
   double dt_, alpha_;
   double time_ = 0;
   long step_ = 0;

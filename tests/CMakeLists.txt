@@ -17,7 +17,7 @@ endfunction()
 
 inflate_unit_test(geometry geometry)
 inflate_unit_test(gas gas)
-inflate_unit_test(contact contact geometry)
+inflate_unit_test(contact contact geometry mechanics)
 inflate_unit_test(mechanics mechanics geometry)
 inflate_unit_test(springmass springmass geometry)
 inflate_unit_test(fem_reference fem_reference springmass geometry)

@@ -25,7 +25,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/verification/registe
 # Helpers shared by several cases live in support/ (support/README.md); a case folder holds only
 # that case's code and data.
 add_library(verification STATIC runner.cpp cases.cpp exact/hencky.cpp exact/hencky_summary.cpp
-                                support/cantilever.cpp support/cylinder_case.cpp support/deployment.cpp
+                                support/cantilever.cpp support/contact_scene.cpp support/cylinder_case.cpp support/deployment.cpp
                                 support/fem_support.cpp support/hencky_case.cpp ${case_sources})
 target_include_directories(verification PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(verification PUBLIC inflate_driver fem_reference gas nlohmann_json::nlohmann_json PRIVATE GSL::gsl)
@@ -35,9 +35,23 @@ target_compile_definitions(verification PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SO
 target_compile_definitions(verification PRIVATE INFLATE_MPIEXEC="${MPIEXEC_EXECUTABLE}"
                                                 INFLATE_FEM_MPI_WORKER="$<TARGET_FILE:inflate_fem_mpi>")
 
-# Each case at CI resolution is a ctest verify_<id> under the label "verification".
+# Each case at CI resolution is a ctest verify_<id> under the label "verification". A long case
+# may list its parts in cases/<id>/ctest_parts.txt (one per line, # comments): each part is a
+# ctest verify_<id>_<part> (inflate verify <id> --part <part>), run before verify_<id>, which
+# reuses the finished parts (a ctest fixture).
 foreach(id IN LISTS case_ids)
   add_test(NAME verify_${id}
            COMMAND inflate verify ${id} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
   set_tests_properties(verify_${id} PROPERTIES LABELS verification)
+  set(parts_file ${CMAKE_CURRENT_SOURCE_DIR}/cases/${id}/ctest_parts.txt)
+  if(EXISTS ${parts_file})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${parts_file})
+    file(STRINGS ${parts_file} parts REGEX "^[a-z][a-z0-9_]*$")
+    foreach(part IN LISTS parts)
+      add_test(NAME verify_${id}_${part}
+               COMMAND inflate verify ${id} --part ${part} --quiet -o ${CMAKE_BINARY_DIR}/verification_results)
+      set_tests_properties(verify_${id}_${part} PROPERTIES LABELS verification FIXTURES_SETUP ${id}_parts)
+    endforeach()
+    set_tests_properties(verify_${id} PROPERTIES FIXTURES_REQUIRED ${id}_parts)
+  endif()
 endforeach()

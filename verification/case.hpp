@@ -15,6 +15,10 @@ struct CaseContext {
   std::string case_dir;    // verification/cases/<id> (scenes, README)
   bool full = false;       // full resolution (inflate verify --full) instead of CI resolution
   bool quiet = false;
+  // One part of a case that runs in parts (inflate verify CASE --part NAME; the ctest entries
+  // verify_<id>_<part> of cases/<id>/ctest_parts.txt): run and judge that part only. Empty: the
+  // whole case, reusing the parts already finished by this build (finished_run).
+  std::string part;
   // Data folder of another case (cases may share scenes).
   std::string source_case_dir(const std::string& other) const;
 };
@@ -76,9 +80,15 @@ const std::vector<CaseInfo>& all_cases();
 
 namespace verification {
 
-// Runs the named cases (all if empty) into dir; writes result.json per case and dir/report.md.
-// Returns 0 if every criterion passed, 1 otherwise; throws std::invalid_argument for unknown ids.
-int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool full, bool quiet);
+// Runs the named cases (all if empty) into dir; writes result.json per case and dir/report.md
+// (with a part: result_<part>.json, no report). Returns 0 if every criterion passed, 1
+// otherwise; throws std::invalid_argument for unknown ids.
+int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool full, bool quiet,
+              const std::string& part = "");
+
+// True if dir holds a finished run of `scene` by this build: summary.json complete, dir/scene.json
+// equal to scene, and summary.json younger than the running executable (a rebuilt program reruns).
+bool finished_run(const std::string& dir, const nlohmann::json& scene);
 
 // Writes rows as CSV with a header line.
 void write_csv(const std::string& path, const std::vector<std::string>& header,

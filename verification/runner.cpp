@@ -128,7 +128,22 @@ nlohmann::json to_json(const CaseResult& r) {
 
 }  // namespace
 
-int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool full, bool quiet) {
+bool finished_run(const std::string& dir, const nlohmann::json& scene) {
+  std::error_code ec;
+  const fs::path summary = fs::path(dir) / "summary.json", scene_file = fs::path(dir) / "scene.json";
+  if (!fs::is_regular_file(summary, ec) || !fs::is_regular_file(scene_file, ec)) return false;
+  const auto built = fs::last_write_time("/proc/self/exe", ec);
+  if (ec || fs::last_write_time(summary, ec) < built || ec) return false;
+  try {
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(summary));
+    const nlohmann::json written = nlohmann::json::parse(std::ifstream(scene_file));
+    return s.value("complete", false) && written == scene;
+  } catch (const nlohmann::json::exception&) {
+    return false;  // a run stopped while writing: rerun it
+  }
+}
+
+int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool full, bool quiet, const std::string& part) {
   std::vector<const CaseInfo*> selected;
   if (ids.empty()) {
     for (const auto& c : all_cases()) selected.push_back(&c);
@@ -157,6 +172,7 @@ int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool 
     ctx.case_dir = source_dir() + "/verification/cases/" + c->id;
     ctx.full = full;
     ctx.quiet = quiet;
+    ctx.part = part;
     fs::create_directories(ctx.out_dir);
     if (!quiet) std::cerr << "[inflate verify] " << c->id << ": " << c->summary << "\n";
     const auto t0 = std::chrono::steady_clock::now();
@@ -168,7 +184,8 @@ int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool 
     }
     r.id = c->id;
     r.data["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::ofstream(ctx.out_dir + "/result.json") << std::setw(2) << to_json(r) << "\n";
+    std::ofstream(ctx.out_dir + (part.empty() ? "/result.json" : "/result_" + part + ".json")) << std::setw(2) << to_json(r)
+                                                                                               << "\n";
     all_passed = all_passed && r.passed();
     for (const auto& cr : r.criteria) {
       report << "| " << c->id << " | " << (cr.passed ? "yes" : "**NO**") << " | " << cr.name << " | "
@@ -179,7 +196,7 @@ int run_cases(const std::vector<std::string>& ids, const std::string& dir, bool 
       std::cerr << "    " << (cr.passed ? "ok  " : "FAIL") << " " << cr.name << " = " << std::setprecision(6)
                 << cr.value << (cr.upper ? " <= " : " >= ") << cr.limit << "\n";
   }
-  std::ofstream(dir + "/report.md") << report.str();
+  if (part.empty()) std::ofstream(dir + "/report.md") << report.str();
   return all_passed ? 0 : 1;
 }
 

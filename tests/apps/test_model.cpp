@@ -10,7 +10,13 @@
 #include <Eigen/Geometry>
 #include <boost/test/unit_test.hpp>
 
+#include "geometry/msh_io.hpp"
+#include "geometry/shapes.hpp"
+
 #include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <fstream>
 #include <string>
 
 namespace ia = inflate_app;
@@ -165,6 +171,110 @@ BOOST_AUTO_TEST_CASE(part_and_load_errors_name_the_key) {
                  .rfind("s.json: pressure[0].groups: the mesh has no element group \"wal\"", 0) == 0);
   BOOST_TEST(error_of(replaced(two_part, R"("start_time": 0.02)", R"("start_time": -1)")) ==
              "s.json: pressure[1].start_time: must be >= 0, got -1.000000");
+}
+
+// A free disc under gravity: no strain arises, and central differences are exact for a constant
+// acceleration (x_n = x_0 + g (n dt)^2 / 2 from the start v_{-1/2} = -dt g / 2), so both solvers
+// must give the free fall to round-off, with the work M g dz booked as external work and the
+// energy book balanced.
+BOOST_AUTO_TEST_CASE(gravity_gives_the_exact_free_fall_in_both_solvers) {
+  const std::string scene = R"({
+    "mesh": {"shape": "disc", "radius": 0.1, "edge_length": 0.03},
+    "material": {"youngs_modulus": 1e8, "poisson_ratio": 0.3, "density": 900, "thickness": 1e-4},
+    "gravity": [0, 0, -9.81],
+    "time": {"end": 0.004},
+    "output": {"vtu": false}
+  })";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "inflate_test_gravity";
+  for (const std::string solver : {"springmass", "fem"}) {
+    BOOST_TEST_CONTEXT(solver) {
+      const ia::Model m = ia::assemble_model(ia::parse_scene(scene, "g.json"));
+      BOOST_REQUIRE_EQUAL(m.body_forces.size(), 1u);
+      BOOST_TEST(static_cast<int>(m.body_forces[0].nodes.size()) == m.mesh.num_nodes());
+      ia::RunOptions quiet;
+      quiet.quiet = true;
+      const auto adapter = ia::make_adapter(m, solver);
+      const ia::RunResult r = ia::run(m, *adapter, (dir / solver).string(), quiet);
+      BOOST_REQUIRE(r.complete);
+      const double t = r.summary.at("time_reached").get<double>();
+      const double drop = 0.5 * 9.81 * t * t;
+      double mass = 0, worst = 0;
+      for (int i = 0; i < m.mesh.num_nodes(); ++i) {
+        mass += adapter->node_masses()[i];
+        worst = std::max(worst, std::abs(r.final_positions[3 * i + 2] - (m.mesh.positions[i].z() - drop)));
+      }
+      BOOST_TEST(worst < 1e-10 * drop);
+      BOOST_TEST(r.summary.at("strain_energy").get<double>() < 1e-12 * mass * 9.81 * drop);
+      // the trapezoid work of a dead load is F . (x_n - x_0) exactly, and the balance an identity
+      BOOST_TEST(r.summary.at("external_work").get<double>() == mass * 9.81 * drop, boost::test_tools::tolerance(1e-10));
+      BOOST_TEST(r.summary.at("energy_balance_error_rel").get<double>() < 1e-12);
+    }
+  }
+}
+
+// A mesh of the user's (mesh.shape "file", path relative to the scene) with an element group
+// "half" (y > 0) pushed at a = 100 m/s^2 until 1 ms: the momentum is the push's impulse; bad
+// groups, files and vectors name the key.
+BOOST_AUTO_TEST_CASE(a_push_on_an_element_group_of_a_msh_file) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "inflate_test_push";
+  std::filesystem::create_directories(dir);
+  geometry::Mesh disc = geometry::make_disc(0.1, 0.03);
+  for (int t = 0; t < disc.num_triangles(); ++t) {
+    double y = 0;
+    for (int k = 0; k < 3; ++k) y += disc.positions[disc.triangles[t][k]].y();
+    if (y > 0) disc.element_groups["half"].push_back(t);
+  }
+  geometry::write_msh(disc, (dir / "disc.msh").string());
+  const std::string scene = R"({
+    "mesh": {"shape": "file", "file": "disc.msh"},
+    "material": {"youngs_modulus": 1e8, "poisson_ratio": 0.3, "density": 900, "thickness": 1e-4},
+    "body_forces": [{"groups": ["half"], "acceleration": [0, 0, 100], "end_time": 0.001}],
+    "time": {"end": 0.002, "dt": 1e-5},
+    "output": {"vtu": false}
+  })";
+  const std::string file = (dir / "push.json").string();
+  std::ofstream(file) << scene;
+  const ia::Model m = ia::assemble_model(ia::load_scene(file));
+  BOOST_TEST(m.mesh.num_nodes() == disc.num_nodes());
+  BOOST_TEST(m.scene.source.at("mesh").at("file").get<std::string>() == (dir / "disc.msh").string());
+  std::vector<char> pushed(m.mesh.num_nodes(), 0);
+  for (int i : m.body_forces.at(0).nodes) pushed[i] = 1;
+  ia::RunOptions quiet;
+  quiet.quiet = true;
+  std::vector<double> v_end;
+  quiet.on_step = [&](const ia::StepContext& c) {
+    if (c.final_step) v_end.assign(c.view.v_next_half, c.view.v_next_half + 3 * m.mesh.num_nodes());
+    return true;
+  };
+  const ia::RunResult r = ia::run_solver(m, "springmass", (dir / "run").string(), quiet);
+  BOOST_REQUIRE(r.complete);
+  BOOST_REQUIRE(!v_end.empty());
+  // pushed at t_n = n dt < 1 ms: K = 100 steps. The internal forces sum to zero and central
+  // differences start from v_{-1/2} = -dt F/2m, so the momentum is the impulse (K - 1/2) dt M a.
+  const long K = std::lround(0.001 / 1e-5);
+  double momentum = 0, pushed_mass = 0, unpushed_speed = 0;
+  const std::vector<double> masses = springmass::lumped_masses(m.mesh, 900 * 1e-4);
+  for (int i = 0; i < m.mesh.num_nodes(); ++i) {
+    momentum += masses[i] * v_end[3 * i + 2];
+    if (pushed[i]) pushed_mass += masses[i];
+    else unpushed_speed = std::max(unpushed_speed, std::abs(v_end[3 * i + 2]));
+  }
+  BOOST_TEST(pushed_mass > 0.3 * std::accumulate(masses.begin(), masses.end(), 0.0));
+  BOOST_TEST(momentum == pushed_mass * 100 * (static_cast<double>(K) - 0.5) * 1e-5, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(unpushed_speed > 0);  // dragged along by the membrane
+  // errors name the key: the scene with one change, written and assembled
+  auto key_of_error = [&](const std::string& from, const std::string& to) {
+    std::ofstream(file) << replaced(scene, from, to);
+    try {
+      ia::assemble_model(ia::load_scene(file));
+    } catch (const ia::SceneError& e) {
+      return e.key();
+    }
+    return std::string("(no error)");
+  };
+  BOOST_TEST(key_of_error(R"(["half"])", R"(["halves"])") == "body_forces[0].groups");
+  BOOST_TEST(key_of_error("disc.msh", "nothing.msh") == "mesh.file");
+  BOOST_TEST(key_of_error("[0, 0, 100]", "[0, 100]") == "body_forces[0].acceleration");
 }
 
 BOOST_AUTO_TEST_SUITE_END()

@@ -45,9 +45,11 @@ BOOST_AUTO_TEST_CASE(undamped_oscillator_keeps_the_discrete_energy_and_its_perio
     worst = std::max(worst, std::abs(e - start));
     cd.update_positions();
   }
-  // The start v_{-1/2} = -dt/2 F/m gives kinetic_balance = -sum dt^2 F^2 / 8m at step 0: relative
-  // to U_0 = k d^2 / 2, -2 (dt^2 k^2 d^2 / 8m) / U_0 = -dt^2 k / (2m) for the two nodes.
-  BOOST_TEST(start == -dt * dt * k / (2 * m), boost::test_tools::tolerance(1e-9));
+  // The start v_{-1/2} = -dt/2 F/m gives kinetic_balance = -sum dt^2 F^2 / 8m at step 0 (relative
+  // to U_0 = k d^2 / 2, -dt^2 k / (2m) for the two nodes): booked as initial_kinetic_balance.
+  BOOST_TEST(cd.energy().initial_kinetic_balance / cd.energy().initial_strain == -dt * dt * k / (2 * m),
+             boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(std::abs(start) < 1e-15);
   // Linear forces: kinetic_balance + strain is exactly conserved from then on (papers/derivations.md §3b).
   BOOST_TEST(worst < 1e-12);
   // After one period the stretch is back within O((omega dt)^2) of its start (0.1 m).
@@ -78,16 +80,20 @@ BOOST_AUTO_TEST_CASE(start_and_restart_follow_the_corrected_eq12) {
   cd.update_velocities(false);
   BOOST_TEST(cd.view().velocity(3) == 0.0);
   BOOST_TEST_REQUIRE(!cd.non_finite());
-  // Damping c = alpha m takes alpha m v_n^2 dt from the book.
+  // Damping c = alpha m under a dead load: with the trapezoid works the balance is an identity of
+  // the scheme (papers/derivations.md §3b), and the work is F (x_n - x_0) exactly.
   mechanics::CentralDifference damped({m}, {0, 0, 0}, dt, 10.0);
-  damped.f_ext()[0] = 1.0;
   for (int s = 0; s < 100; ++s) {
+    damped.f_ext()[0] = 1.0;  // the solver refills f_ext every step
     damped.update_velocities(false);
     damped.update_positions();
   }
+  damped.f_ext()[0] = 1.0;
+  damped.update_velocities(false);  // books the step to x_100
   const auto& e = damped.energy();
-  BOOST_TEST(e.damping_dissipation > 0.0);
-  BOOST_TEST(std::abs(e.balance_error()) < 1e-3 * e.external_work);
+  BOOST_TEST(e.damping_dissipation > 0.1 * e.external_work);
+  BOOST_TEST(e.external_work == 1.0 * damped.positions()[0], boost::test_tools::tolerance(1e-13));
+  BOOST_TEST(std::abs(e.balance_error()) < 1e-13 * e.external_work);
 }
 
 BOOST_AUTO_TEST_CASE(a_non_finite_value_in_any_dof_is_seen) {

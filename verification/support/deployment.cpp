@@ -56,6 +56,7 @@ Outcome run(const CaseContext& ctx, const nlohmann::json& scene, const std::vect
   o.time_reached = res.summary.value("time_reached", 0.0);
   o.wall_seconds = res.summary.value("wall_time_s", 0.0);
   o.energy_balance_error_rel = res.summary.value("energy_balance_error_rel", 0.0);
+  o.min_gap_over_thickness = res.summary.value("contact_min_gap_over_thickness", 1.0);
   const double* xf = res.final_positions.data();
   double p_mean = 0;
   for (const ia::LoadRegion& load : dep.loads) {
@@ -110,6 +111,7 @@ void judge(const Outcome& o, CaseResult& r) {
   r.data["time_reached_s"] = o.time_reached;
   r.data["wall_seconds"] = o.wall_seconds;
   r.data["energy_balance_error_rel"] = o.energy_balance_error_rel;
+  r.data["contact_min_gap_over_h_every_step"] = o.min_gap_over_thickness;
   r.data["states_checked"] = o.states;
   r.data["intersecting_pairs_total"] = o.intersecting_pairs;
   r.data["length_m"] = o.length;

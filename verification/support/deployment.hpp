@@ -20,6 +20,7 @@ struct Outcome {
   double time_reached = 0;        // [s]
   double wall_seconds = 0;        // deployment run
   double energy_balance_error_rel = 0;
+  double min_gap_over_thickness = 1;  // smallest contact gap / h* over every step (1: no contact)
   int states = 0;                 // written states checked for intersections
   long intersecting_pairs = 0;    // summed over the states
   int states_with_intersections = 0;

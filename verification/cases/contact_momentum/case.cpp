@@ -42,8 +42,9 @@ CaseResult contact_momentum_case(const CaseContext& ctx) {
   const double dt = 0.9 * cs::membrane_dt(sc);
   const double k_stable = contact::stable_stiffness(cs::contact_masses(sc), dt);
   const double k_factor = 0.5, zeta = 0.5;
-  auto options = [&](double mu) {
+  auto options = [&](const std::string& label, double mu) {
     cs::RunOptions o;
+    o.dir = ctx.out_dir + "/runs/" + label;
     o.dt = dt;
     o.stiffness = k_factor * k_stable;
     o.thickness = h;
@@ -53,8 +54,8 @@ CaseResult contact_momentum_case(const CaseContext& ctx) {
     o.sample_every = static_cast<int>(std::max(1L, std::lround(t_end / dt) / 100));
     return o;
   };
-  const cs::RunRecord frictionless = cs::run(sc, options(0));
-  const cs::RunRecord friction = cs::run(sc, options(0.3));
+  const cs::RunRecord frictionless = cs::run(sc, options("frictionless", 0));
+  const cs::RunRecord friction = cs::run(sc, options("friction_0.3", 0.3));
   write_csv(ctx.out_dir + "/frictionless.csv", cs::sample_header(), cs::sample_rows(frictionless, h));
   write_csv(ctx.out_dir + "/friction.csv", cs::sample_header(), cs::sample_rows(friction, h));
 

@@ -21,7 +21,7 @@ struct SceneRun {
   int triangles;
 };
 
-SceneRun run_scene(const cs::Scene& sc, double h, double k_factor, double zeta, double alpha, double t_end,
+SceneRun run_scene(const std::string& dir, const cs::Scene& sc, double h, double k_factor, double zeta, double alpha, double t_end,
                    int states) {
   SceneRun s;
   s.name = sc.name;
@@ -30,6 +30,7 @@ SceneRun run_scene(const cs::Scene& sc, double h, double k_factor, double zeta, 
   s.alpha = alpha;
   s.triangles = sc.mesh.num_triangles();
   cs::RunOptions o;
+  o.dir = dir + "/runs/" + sc.name;
   o.dt = 0.9 * cs::membrane_dt(sc);
   o.stiffness = k_factor * contact::stable_stiffness(cs::contact_masses(sc), o.dt);
   o.thickness = h;
@@ -52,13 +53,13 @@ CaseResult contact_no_intersection_case(const CaseContext& ctx) {
   const int states = ctx.full ? 200 : 50;
   std::vector<SceneRun> runs;
   // 1. the resting sheet drop of contact_sheet_drop
-  runs.push_back(run_scene(cs::sheet_drop(0.2, n, 2 * h, 9.81, h), h, 0.1, 1.0, 30, 0.1, states));
+  runs.push_back(run_scene(ctx.out_dir, cs::sheet_drop(0.2, n, 2 * h, 9.81, h), h, 0.1, 1.0, 30, 0.1, states));
   // 2. the thrown sheets of contact_momentum
-  runs.push_back(run_scene(cs::thrown_sheets(0.2, n, 3 * h, 100, 2e-3, 0.3 * M_PI / 180), h, 0.5, 0.5, 0, 12e-3, states));
+  runs.push_back(run_scene(ctx.out_dir, cs::thrown_sheets(0.2, n, 3 * h, 100, 2e-3, 0.3 * M_PI / 180), h, 0.5, 0.5, 0, 12e-3, states));
   // 3. a strip folded in two (fold radius 2 mm, layers 40 / 30 mm, 40 mm wide) pressed flat by a
   //    body force of 200 m/s^2 on the upper layer; ~1.3 mm cells along the strip
   const int nx = ctx.full ? 122 : 61, ny = ctx.full ? 16 : 8;
-  runs.push_back(run_scene(cs::folded_strip(0.04, 0.03, 0.04, 2e-3, nx, ny, 200, h), h, 0.1, 1.0, 100, 0.02, states));
+  runs.push_back(run_scene(ctx.out_dir, cs::folded_strip(0.04, 0.03, 0.04, 2e-3, nx, ny, 200, h), h, 0.1, 1.0, 100, 0.02, states));
 
   std::vector<std::vector<double>> rows;
   int total_pairs = 0, total_states = 0, min_states = 1 << 30;

@@ -51,8 +51,9 @@ CaseResult contact_sheet_drop_case(const CaseContext& ctx) {
   const double k_stable = contact::stable_stiffness(cs::contact_masses(sc), dt);
   const long steps = std::lround(t_end / dt);
 
-  auto options = [&](double k_factor, double zeta, double alpha) {
+  auto options = [&](const std::string& label, double k_factor, double zeta, double alpha) {
     cs::RunOptions o;
+    o.dir = ctx.out_dir + "/runs/" + label;
     o.dt = dt;
     o.stiffness = k_factor * k_stable;
     o.thickness = h;
@@ -64,11 +65,11 @@ CaseResult contact_sheet_drop_case(const CaseContext& ctx) {
     return o;
   };
   const double k_rest = 0.1, zeta_rest = 1.0, alpha_rest = 30.0;
-  const cs::RunRecord rest = cs::run(sc, options(k_rest, zeta_rest, alpha_rest));
-  const cs::RunRecord free_low = cs::run(sc, options(0.1, 0, 0));   // undamped, 0.1 x bound
-  const cs::RunRecord free_bound = cs::run(sc, options(1.0, 0, 0)); // undamped, at the bound
+  const cs::RunRecord rest = cs::run(sc, options("rest", k_rest, zeta_rest, alpha_rest));
+  const cs::RunRecord free_low = cs::run(sc, options("undamped_k0.1", 0.1, 0, 0));   // undamped, 0.1 x bound
+  const cs::RunRecord free_bound = cs::run(sc, options("undamped_k1", 1.0, 0, 0)); // undamped, at the bound
   // measured beside: the resting run at the bound stiffness (zeta = 1 is not stable there)
-  const cs::RunRecord rest_bound = cs::run(sc, options(1.0, zeta_rest, alpha_rest));
+  const cs::RunRecord rest_bound = cs::run(sc, options("rest_k1", 1.0, zeta_rest, alpha_rest));
 
   write_csv(ctx.out_dir + "/rest.csv", cs::sample_header(), cs::sample_rows(rest, h));
   write_csv(ctx.out_dir + "/undamped_k0.1.csv", cs::sample_header(), cs::sample_rows(free_low, h));

@@ -40,6 +40,9 @@ CaseResult contact_stability_map_case(const CaseContext& ctx) {
       for (std::size_t ik = 0; ik < k_factors.size(); ++ik) {
         const double c = k_factors[ik];
         cs::RunOptions o;
+        o.dir = ctx.out_dir + "/runs/zeta" + std::to_string(zetas[iz]).substr(0, 3) + "_dt" +
+                std::to_string(f).substr(0, 4) + "_k" + std::to_string(c).substr(0, 4);
+        o.vtu_states = 0;  // 81 short runs: the map is the output
         o.dt = f * dt_membrane;
         const double k_stable = contact::stable_stiffness(masses, o.dt);
         o.stiffness = c * k_stable;

@@ -30,6 +30,7 @@ struct Variant {
   double opening = std::nan("");
   bool complete = false;
   double wall = 0;
+  double min_gap = 1;  // smallest contact gap / h* over every step
 };
 
 std::vector<std::string> split(const std::string& line) {
@@ -80,18 +81,26 @@ double value_at(const std::vector<double>& t, const std::vector<double>& y, doub
   return y.back();
 }
 
+// Runs a variant, or reads it back if this build has finished it (a ctest part, see ctest_parts.txt).
 Variant run_variant(const CaseContext& ctx, const std::string& name, const nlohmann::json& scene, bool fem) {
   namespace ia = inflate_app;
   Variant v;
   v.name = name;
-  const ia::Model run = ia::assemble_model(ia::parse_scene(scene.dump(), ctx.id + "/" + name));
-  ia::RunOptions opt;
-  opt.quiet = ctx.quiet;
   const std::string dir = ctx.out_dir + "/" + name;
-  const ia::RunResult res = ia::run_solver(run, fem ? "fem" : "springmass", dir, opt);
-  v.complete = res.complete;
-  const nlohmann::json& summary = res.summary;
+  nlohmann::json summary;
+  if (finished_run(dir, scene)) {
+    summary = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+    v.complete = true;
+  } else {
+    const ia::Model run = ia::assemble_model(ia::parse_scene(scene.dump(), ctx.id + "/" + name));
+    ia::RunOptions opt;
+    opt.quiet = ctx.quiet;
+    const ia::RunResult res = ia::run_solver(run, fem ? "fem" : "springmass", dir, opt);
+    v.complete = res.complete;
+    summary = res.summary;
+  }
   v.wall = summary.value("wall_time_s", 0.0);
+  v.min_gap = summary.value("contact_min_gap_over_thickness", 1.0);
   for (const auto& e : summary.value("gas_events", nlohmann::json::array()))
     if (std::isnan(v.opening)) v.opening = e.at("time").get<double>();
   read_history(dir + "/history.csv", v);
@@ -109,10 +118,19 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
   moment_scene["drives"]["hinges"][0] = {{"fold_z", 0.1}, {"drive", true}, {"link_length", 0.1},
                                          {"downstream", "c1"}, {"couple", "links"}};
   // The moment drive is also run with the FE reference: the same couple on the other solver.
-  std::vector<Variant> vs = {run_variant(ctx, "moment_springmass", moment_scene, false),
-                             run_variant(ctx, "moment_fem", moment_scene, true),
-                             run_variant(ctx, "pressure_springmass", scene, false),
-                             run_variant(ctx, "pressure_fem", scene, true)};
+  struct Setup {
+    std::string name;
+    const nlohmann::json* scene;
+    bool fem;
+  };
+  const std::vector<Setup> setups = {{"moment_springmass", &moment_scene, false},
+                                     {"moment_fem", &moment_scene, true},
+                                     {"pressure_springmass", &scene, false},
+                                     {"pressure_fem", &scene, true}};
+  std::vector<Variant> vs;
+  for (const Setup& s : setups)
+    if (ctx.part.empty() || ctx.part == s.name) vs.push_back(run_variant(ctx, s.name, *s.scene, s.fem));
+  if (vs.empty()) throw std::invalid_argument("one_fold_tube has no part \"" + ctx.part + "\" (see ctest_parts.txt)");
 
   std::vector<std::vector<double>> rows;
   nlohmann::json table = nlohmann::json::object();
@@ -124,6 +142,7 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
     const double a90 = time_passing(v, 90), a150 = time_passing(v, 150), a175 = time_passing(v, 175);
     t175.push_back(a175);
     table[v.name] = {{"complete", v.complete},       {"opening_time_s", v.opening},
+                     {"contact_min_gap_over_h_every_step", v.min_gap},
                      {"final_gauge_c0_pa", v.p0.back()}, {"final_gauge_c1_pa", v.p1.back()},
                      {"angle_initial_deg", v.angle.front()}, {"angle_at_0.9s_deg", value_at(v.t, v.angle, 0.9)},
                      {"angle_final_deg", v.angle.back()}, {"t_90_s", a90}, {"t_150_s", a150}, {"t_175_s", a175},
@@ -141,6 +160,7 @@ CaseResult one_fold_tube_case(const CaseContext& ctx) {
     r.at_most(n + "|final fold angle - 180 deg|", std::abs(v.angle.back() - 180), 2.0);
   }
   r.data["variants"] = table;
+  if (!ctx.part.empty()) return r;  // one part: its own criteria; the whole case draws the figures
   // Spread between the variants (largest minus smallest); (a) is the paper's method, (b) and (c)
   // the same pressure-driven physics in two discretisations.
   auto spread = [&](const std::vector<double>& v, std::size_t from, std::size_t to) {
