@@ -80,6 +80,7 @@ class FemMpiAdapter final : public SolverAdapter {
   }
   std::vector<geometry::VtuField> cell_fields(const double*) const override { return {}; }
   bool root() const override { return ex_->rank() == 0; }
+  bool writes_given_state() const override { return false; }
   std::string write_state(const std::string& dir, int index, const mechanics::StepView&) override {
     return ex_->write_state(dir, index);
   }

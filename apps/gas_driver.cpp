@@ -6,17 +6,43 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace inflate_app {
 
 namespace fs = std::filesystem;
 
-GasRunResult run_gas(const GasScene& sc, const std::string& dir_name, bool quiet) {
+void check_gas_work(const GasScene& sc, const WorkLimits& limits) {
+  const double rows = std::max(1.0, std::round(sc.end / sc.output_interval));
+  std::ostringstream how;
+  how << std::setprecision(4) << "time.end " << sc.end << " s / output.interval " << sc.output_interval << " s";
+  check_steps(rows, sc.file, "output.interval", how.str(), limits, false, "output rows");
+  // The trajectory keeps every row: 2 doubles per compartment and the time, with vector overhead.
+  const double bytes = rows * (16.0 * sc.network.compartments.size() + 64);
+  const double memory = WorkLimits::memory_bytes();
+  if (!limits.allow_large && bytes > memory) {
+    std::ostringstream m;
+    m << std::setprecision(3) << rows << " output rows need ~" << bytes / 1e9 << " GB, more than this machine's "
+      << memory / 1e9 << " GB; raise it, or pass --allow-large to try anyway";
+    throw SceneError(sc.file, "output.interval", m.str());
+  }
+  if (sc.integrator.fixed_step > 0) {
+    std::ostringstream f;
+    f << std::setprecision(4) << "time.end " << sc.end << " s / integrator.fixed_step " << sc.integrator.fixed_step << " s";
+    check_steps(step_count(sc.end, sc.integrator.fixed_step), sc.file, "integrator.fixed_step", f.str(), limits);
+  }
+}
+
+GasRunResult run_gas(const GasScene& sc, const std::string& dir_name, bool quiet, const WorkLimits& limits) {
+  check_gas_work(sc, limits);
   const fs::path dir(dir_name);
   fs::create_directories(dir);
+  // A reused DIR: a pressures.png of an earlier run must not pass for this run's if the plot fails.
+  std::error_code ec;
+  fs::remove(dir / "pressures.png", ec);
   gas::GasModel model(sc.network);
   std::vector<double> times;
-  const long n = std::max(1L, std::lround(sc.end / sc.output_interval));
+  const long n = static_cast<long>(std::max(1.0, std::round(sc.end / sc.output_interval)));  // bounded above
   for (long i = 0; i <= n; ++i) times.push_back(sc.end * double(i) / double(n));
   GasRunResult res;
   res.trajectory = gas::integrate(model, sc.integrator, times);

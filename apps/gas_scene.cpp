@@ -148,7 +148,7 @@ gas::IntegratorSettings parse_integrator_section(Section& s) {
   g.atol = s.number("atol", g.atol);
   g.fixed_step = s.number("fixed_step", 0);
   g.initial_step = s.number("initial_step", g.initial_step);
-  g.max_steps = static_cast<long>(s.number("max_steps", static_cast<double>(g.max_steps)));
+  g.max_steps = s.integer("max_steps", g.max_steps, 1, 1000000000000000L);  // the integrators' step budget
   const auto& names = gas::integrator_names();
   if (std::find(names.begin(), names.end(), g.name) == names.end()) {
     std::string all;
@@ -166,12 +166,7 @@ gas::IntegratorSettings parse_integrator_section(Section& s) {
 }
 
 GasScene parse_gas_scene(const std::string& text, const std::string& file) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw SceneError(file, "", std::string("not valid JSON: ") + e.what());
-  }
+  json root = parse_scene_json(text, file);
   GasScene sc;
   sc.file = file;
   Section top(root, "", sc.file);

@@ -7,7 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <climits>
+#include <cmath>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +18,12 @@
 namespace inflate_app {
 
 using nlohmann::json;
+
+// The text of a scene file as JSON, strictly: a syntax error, a number beyond the range of a
+// double (1e400) or a key given twice in one object (JSON would keep the last silently) raise
+// SceneError(file, key path where the parser stopped, problem with the line). Every scene reader
+// (run, mesh, gas) parses through it.
+json parse_scene_json(const std::string& text, const std::string& file);
 
 // A JSON object seen through its key path; remembers which keys were read so that unknown keys
 // can be reported.
@@ -37,6 +46,31 @@ class Section {
     return v.get<double>();
   }
   double required_number(const std::string& key) { return number(key, 0, true); }
+
+  // A whole number in [lo, hi], checked as the JSON number it is before any conversion (1e10
+  // compartments must not become -2147483648).
+  long integer(const std::string& key, long fallback, long lo, long hi, bool required = false) {
+    seen_.insert(key);
+    if (!j_.contains(key)) {
+      if (required) fail(key, "is required (a whole number)");
+      return fallback;
+    }
+    const json& v = j_.at(key);
+    if (!v.is_number()) fail(key, "must be a whole number, got " + std::string(v.type_name()));
+    if (v.is_number_integer()) {  // exact: no double round trip for large integers
+      const bool fits = !v.is_number_unsigned() || v.get<unsigned long long>() <= static_cast<unsigned long long>(LLONG_MAX);
+      const bool in = fits && v.get<long long>() >= lo && v.get<long long>() <= hi;
+      if (!in) fail(key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump());
+      return static_cast<long>(v.get<long long>());
+    }
+    const double d = v.get<double>();
+    std::ostringstream shown;
+    shown << d;
+    if (!(d == std::floor(d))) fail(key, "must be a whole number, got " + shown.str());
+    if (!(d >= static_cast<double>(lo) && d <= static_cast<double>(hi)))
+      fail(key, "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + shown.str());
+    return static_cast<long>(d);
+  }
 
   std::string text(const std::string& key, const std::string& fallback, bool required = false) {
     seen_.insert(key);
@@ -80,8 +114,10 @@ class Section {
     return Section(j_.at(key), join(key), file_);
   }
 
+  // The value at key as written; a missing key is "is required" (never the JSON library's error).
   const json& raw(const std::string& key) {
     seen_.insert(key);
+    if (!j_.contains(key)) fail(key, "is required");
     return j_.at(key);
   }
 

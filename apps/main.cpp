@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 1 a run that failed (diverged, criterion missed), 2 bad input.
 
 #include "apps/gas_driver.hpp"
+#include "apps/guards.hpp"
 #include "apps/mesh_builder.hpp"
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
@@ -26,15 +27,21 @@ int main(int argc, char** argv) {
 
   std::string scene_path, out_dir, solver = "springmass";
   bool quiet = false;
+  // Guards before work (apps/guards.hpp): above the machine's memory or 1e9 steps a scene is
+  // refused with exit 2; --allow-large runs it anyway.
+  inflate_app::WorkLimits limits;
+  const char* allow_large_help = "run a scene above the memory or step limits (estimates are printed when it is refused)";
   auto* run = app.add_subcommand("run", "run a scene (a deployment) and write series.pvd, history.csv, summary.json");
   run->add_option("scene", scene_path, "scene file (JSON)")->required();
   run->add_option("-o,--output", out_dir, "output directory")->required();
   run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
   run->add_flag("--quiet", quiet, "no progress on stderr");
+  run->add_flag("--allow-large", limits.allow_large, allow_large_help);
 
   auto* mesh_cmd = app.add_subcommand("mesh", "reference and folded meshes: .msh v4.1, .vtu, summary.json");
   mesh_cmd->add_option("scene", scene_path, "scene file (JSON) with a mesh section (and a fold section)")->required();
   mesh_cmd->add_option("-o,--output", out_dir, "output directory")->required();
+  mesh_cmd->add_flag("--allow-large", limits.allow_large, allow_large_help);
 
   std::string integrator;
   auto* gas_cmd = app.add_subcommand("gas", "the gas model alone: gas.csv, summary.json, pressures.png");
@@ -43,6 +50,7 @@ int main(int argc, char** argv) {
   gas_cmd->add_option("--integrator", integrator, "override integrator.name (rk2 rk4 rkf45 rkck rk8pd msadams msbdf "
                                                   "cvode_bdf cvode_adams arkode_erk)");
   gas_cmd->add_flag("--quiet", quiet, "no progress on stderr");
+  gas_cmd->add_flag("--allow-large", limits.allow_large, allow_large_help);
 
   std::vector<std::string> cases;
   std::string verify_dir = "verification_results";
@@ -64,8 +72,9 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       // Everything is validated (model, solver, time step) before DIR exists.
-      const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene(scene_path));
+      const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene(scene_path), limits);
       const auto adapter = inflate_app::make_adapter(model, solver);
+      inflate_app::check_output_dir(out_dir);
       inflate_app::RunOptions opt;
       opt.quiet = quiet;
       opt.annotate = [quiet](nlohmann::json& summary, const inflate_app::Model& m) { verification::annotate_hencky(summary, m, quiet); };
@@ -81,9 +90,10 @@ int main(int argc, char** argv) {
     if (*mesh_cmd) {
       const inflate_app::MeshScene scene = inflate_app::load_mesh_scene(scene_path);
       // Build (and so validate) everything before the directory exists.
-      const geometry::Mesh reference = inflate_app::build_mesh(scene.mesh, scene.file);
-      inflate_app::build_folded(reference, scene.mesh, scene.fold, scene.file);
-      const auto summary = inflate_app::write_mesh_outputs(scene, out_dir);
+      const geometry::Mesh reference = inflate_app::build_mesh(scene.mesh, scene.file, limits);
+      const auto folded = inflate_app::build_folded(reference, scene.mesh, scene.fold, scene.file);
+      inflate_app::check_output_dir(out_dir);
+      const auto summary = inflate_app::write_mesh_outputs(scene, reference, folded, out_dir);
       std::cerr << "[inflate mesh] " << summary["nodes"] << " nodes, " << summary["triangles"] << " triangles; fold strain max "
                 << summary["fold_edge_strain_max_abs"] << ", intersecting pairs " << summary["intersecting_triangle_pairs"]
                 << ", envelope radius " << summary["envelope_radius_about_z"] << " m, height " << summary["envelope_height"]
@@ -101,7 +111,9 @@ int main(int argc, char** argv) {
           throw inflate_app::SceneError(scene_path, "integrator.fixed_step", integrator + " is adaptive only");
         scene.integrator.name = integrator;
       }
-      const auto result = inflate_app::run_gas(scene, out_dir, quiet);
+      inflate_app::check_gas_work(scene, limits);
+      inflate_app::check_output_dir(out_dir);
+      const auto result = inflate_app::run_gas(scene, out_dir, quiet, limits);
       if (!result.complete) {
         std::cerr << "inflate gas: " << result.trajectory.failure << "; outputs so far kept in " << out_dir << "\n";
         return 1;
@@ -113,6 +125,7 @@ int main(int argc, char** argv) {
         for (const auto& c : verification::all_cases()) std::cout << c.id << "\t" << c.summary << "\n";
         return 0;
       }
+      inflate_app::check_output_dir(verify_dir);
       return verification::run_cases(cases, verify_dir, full, quiet);
     }
   } catch (const inflate_app::SceneError& e) {

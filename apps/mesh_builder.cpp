@@ -21,7 +21,8 @@ namespace inflate_app {
 
 namespace fs = std::filesystem;
 
-geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file) {
+geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file, const WorkLimits& limits) {
+  check_mesh_size(s, file, limits);
   const bool paper = s.preset == "paper";
   try {
     if (s.shape == "disc") return geometry::make_disc(s.radius, s.edge_length);
@@ -69,10 +70,11 @@ std::vector<double> read_numbers(Section& f, const std::string& key, std::vector
   return out;
 }
 
+// The fold's counts and signs (links, gores, directions): whole numbers within +-10^6 before the
+// conversion to int (a fold of more links than that has no mesh to resolve it); the fold classes
+// check their own ranges.
 int whole(Section& f, const std::string& key, int fallback) {
-  const double v = f.number(key, fallback);
-  if (v != std::floor(v)) f.fail(key, "must be a whole number");
-  return static_cast<int>(v);
+  return static_cast<int>(f.integer(key, fallback, -1000000, 1000000));
 }
 
 }  // namespace
@@ -156,12 +158,7 @@ MeshScene load_mesh_scene(const std::string& path) {
   if (!in) throw SceneError(path, "", "cannot be read (no such file or no permission)");
   std::stringstream ss;
   ss << in.rdbuf();
-  json root;
-  try {
-    root = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    throw SceneError(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  json root = parse_scene_json(ss.str(), path);
   MeshScene sc;
   sc.file = path;
   Section top(root, "", sc.file);
@@ -236,9 +233,8 @@ json mesh_report(const geometry::Mesh& mesh, const std::vector<geometry::Vec3>& 
   return j;
 }
 
-json write_mesh_outputs(const MeshScene& sc, const std::string& dir_name) {
-  const geometry::Mesh mesh = build_mesh(sc.mesh, sc.file);
-  const std::vector<geometry::Vec3> folded = build_folded(mesh, sc.mesh, sc.fold, sc.file);
+json write_mesh_outputs(const MeshScene& sc, const geometry::Mesh& mesh, const std::vector<geometry::Vec3>& folded,
+                        const std::string& dir_name) {
   const fs::path dir(dir_name);
   fs::create_directories(dir);
   const auto groups = disjoint_element_groups(mesh);

@@ -2,6 +2,7 @@
 // Reference meshes and folded states from a scene's "mesh" and "fold" sections, and the outputs
 // of `inflate mesh` (reference/folded .msh v4.1 and .vtu, summary.json).
 
+#include "apps/guards.hpp"
 #include "apps/scene.hpp"
 #include "geometry/mesh.hpp"
 
@@ -12,8 +13,10 @@
 
 namespace inflate_app {
 
-// Throws SceneError (key "mesh") for sizes gmsh or the builders reject.
-geometry::Mesh build_mesh(const MeshSpec& spec, const std::string& file = "");
+// Throws SceneError (key "mesh") for sizes gmsh or the builders reject, and (mesh.edge_length)
+// for a mesh estimated above `limits` (apps/guards.hpp) before gmsh is called: gmsh's parallel
+// meshing cannot be stopped once it runs out of memory.
+geometry::Mesh build_mesh(const MeshSpec& spec, const std::string& file = "", const WorkLimits& limits = {});
 
 // The folded (initial) positions, #nodes; the reference positions if `fold` is null.
 // Throws SceneError naming "fold.<key>" for impossible folds.
@@ -37,7 +40,9 @@ std::vector<std::string> disjoint_element_groups(const geometry::Mesh& mesh);
 // closest approach of non-adjacent triangles, intersections, envelope (flat keys, SI).
 nlohmann::json mesh_report(const geometry::Mesh& reference, const std::vector<geometry::Vec3>& folded);
 
-// `inflate mesh`: writes DIR/reference.msh, folded.msh, reference.vtu, folded.vtu, summary.json.
-nlohmann::json write_mesh_outputs(const MeshScene& scene, const std::string& dir);
+// `inflate mesh`: writes DIR/reference.msh, folded.msh, reference.vtu, folded.vtu, summary.json
+// of the scene's reference mesh and folded positions (built, and so validated, before DIR exists).
+nlohmann::json write_mesh_outputs(const MeshScene& scene, const geometry::Mesh& mesh,
+                                  const std::vector<geometry::Vec3>& folded, const std::string& dir);
 
 }  // namespace inflate_app

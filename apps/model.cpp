@@ -6,6 +6,7 @@
 #include "springmass/membrane.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <limits>
 #include <set>
@@ -184,16 +185,53 @@ void check_contact(const Model& m) {
     throw SceneError(sc.file, "contact.thickness", "must be at least the film thickness (papers/physics.md §2: h* >= t)");
 }
 
+// The steps a run will take at least, from the scene alone (before the mesh exists): time.dt if
+// given, else dt_safety x edge_length / c_L of the stiffest part, c_L = sqrt(E / (rho (1 - nu^2))).
+// The element eigenvalue bound is below edge_length / c_L (0.54 x on the CLI disc), so the count
+// is a lower bound and a scene refused here would be refused after meshing too, only later.
+void check_step_estimate(const Scene& sc, const WorkLimits& limits) {
+  double dt = sc.time.dt;
+  std::ostringstream given;
+  given << std::setprecision(4) << "time.dt = " << dt << " s";
+  std::string how = given.str();
+  if (!(dt > 0)) {
+    if (sc.mesh.preset == "paper") return;  // no edge_length: known after meshing (time_step)
+    double c_max = 0;
+    for (const PartSpec& p : sc.parts) {
+      const mechanics::Material& m = p.material;
+      c_max = std::max(c_max, std::sqrt(m.youngs_modulus / (m.density * (1 - m.poisson_ratio * m.poisson_ratio))));
+    }
+    dt = sc.time.dt_safety * sc.mesh.edge_length / c_max;
+    std::ostringstream o;
+    o << std::setprecision(3) << "dt <= " << dt << " s: dt_safety x edge_length / wave speed " << c_max << " m/s";
+    how = o.str();
+  }
+  check_steps(step_count(sc.time.end, dt), sc.file, "time.end", how, limits, !(sc.time.dt > 0));
+}
+
 }  // namespace
+
+double Model::energy_floor() const {
+  constexpr double strain = 1e-8;
+  double e = 0;
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    const mechanics::Material& mat = element_material(t);
+    e += 0.5 * mat.youngs_modulus * mat.thickness * geometry::triangle_area(mesh, t) * strain * strain;
+  }
+  return e;
+}
 
 std::vector<double> Model::reference_flat() const { return geometry::flat_positions(mesh.positions); }
 std::vector<double> Model::initial_flat() const { return geometry::flat_positions(initial_positions); }
 
 // The table of contents of a model: mesh and fold, parts, loads, supports and masses, drives, contact.
-Model assemble_model(const Scene& scene) {
+Model assemble_model(const Scene& scene, const WorkLimits& limits) {
+  check_mesh_size(scene.mesh, scene.file, limits);
+  check_step_estimate(scene, limits);
   Model m;
   m.scene = scene;
-  m.mesh = build_mesh(scene.mesh, scene.file);
+  m.limits = limits;
+  m.mesh = build_mesh(scene.mesh, scene.file, limits);
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
   resolve_parts(m);
   resolve_supports(m);
@@ -250,6 +288,9 @@ double time_step(const Model& model, double bound, const std::string& what) {
     throw SceneError(sc.file, "time.dt", msg.str());
   }
   if (dt > sc.time.end) throw SceneError(sc.file, "time.end", "is shorter than one time step");
+  std::ostringstream how;
+  how << std::setprecision(4) << "dt = " << dt << " s" << (sc.time.dt > 0 ? "" : ", dt_safety x the " + what);
+  check_steps(step_count(sc.time.end, dt), sc.file, "time.end", how.str(), model.limits);
   return dt;
 }
 

@@ -5,6 +5,7 @@
 // contact parameters and the hinges. Everything that can be wrong with the input is found here
 // (or in the solver adapter's constructor), before any output directory exists.
 
+#include "apps/guards.hpp"
 #include "apps/scene.hpp"
 #include "geometry/mesh.hpp"
 #include "mechanics/follower_pressure.hpp"
@@ -37,20 +38,27 @@ struct Model {
   std::vector<std::array<int, 2>> fixed_dofs;    // (node, component) held
   std::vector<char> fully_held;                  // #nodes: 1 where all three dofs are held
   std::vector<std::pair<int, double>> point_masses;  // (node, mass [kg]): each group's mass split equally
+  WorkLimits limits;                             // the guards it was assembled under (time_step checks the steps)
 
   // Prescribed loads (no gas) / gas-coupled loads (load k is compartment k).
   bool gas_coupled() const { return scene.has_gas; }
   // The mesh's material for a scene quantity that assumes one (the hinge law of a tube, the
   // contact thickness check): the part of element e.
   const mechanics::Material& element_material(int e) const { return membrane.element_material(e); }
+  // The energy-balance floor [J] (mechanics::EnergyBook::relative_balance_error): the strain
+  // energy of the whole membrane strained uniformly by 1e-8, sum_e 1/2 E_e t_e A_e (1e-8)^2.
+  // Positions carry 16 digits, so round-off strains are ~1e-16 and their energies ~1e-16 of this
+  // floor, while any motion worth computing strains a membrane far beyond 1e-8.
+  double energy_floor() const;
   // Flat #nodes*3 copies of the reference and of x_0 [m].
   std::vector<double> reference_flat() const;
   std::vector<double> initial_flat() const;
 };
 
 // Builds the mesh and fold, resolves parts, loads, fixed groups, point masses, hinges and gas
-// compartments; throws SceneError naming the key.
-Model assemble_model(const Scene& scene);
+// compartments; throws SceneError naming the key. First, from the scene alone, the estimated
+// mesh size and a lower bound of the step count are checked against `limits` (apps/guards.hpp).
+Model assemble_model(const Scene& scene, const WorkLimits& limits = {});
 
 // The contact parameters for a solver whose lumped masses are `masses` (#nodes [kg], with the
 // point masses) at step dt [s]: the skin default max(0.5 h*, l_mean / 4), the stiffness the scene's
@@ -62,7 +70,8 @@ std::vector<double> contact_masses(const Model& model, std::vector<double> masse
 
 // The step of a solver with stable bound `bound` [s]: time.dt, or dt_safety x bound; throws
 // SceneError (time.dt) above the bound without time.allow_unstable_dt, and (time.end) if the run
-// is shorter than one step. `what` names the bound in the message.
+// is shorter than one step or needs more steps than model.limits allow. `what` names the bound
+// in the message.
 double time_step(const Model& model, double bound, const std::string& what);
 
 }  // namespace inflate_app

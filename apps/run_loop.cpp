@@ -1,6 +1,7 @@
 #include "apps/run_loop.hpp"
 
 #include "apps/gas_coupling.hpp"
+#include "apps/guards.hpp"
 #include "apps/hinges.hpp"
 #include "contact/contact_model.hpp"
 #include "geometry/dxf_writer.hpp"
@@ -82,6 +83,22 @@ void write_tip_columns(std::ostream& out, const std::vector<int>& rim, const mec
   out << "," << c[0] * inv << "," << c[1] * inv << "," << c[2] * inv << "," << vel.norm() * inv << "," << acc.norm() * inv;
 }
 
+// The most recent observed state with finite values: a run that blows up between two samples
+// still writes the last state it had (README: a diverging run writes its last state).
+struct KeptState {
+  std::vector<double> x, v_prev, v_next;
+  mechanics::StepView view;
+  bool valid = false, written = false;
+  void keep(const mechanics::StepView& v, std::size_t ndof, bool already_written) {
+    x.assign(v.x, v.x + ndof);
+    v_prev.assign(v.v_prev_half, v.v_prev_half + ndof);
+    v_next.assign(v.v_next_half, v.v_next_half + ndof);
+    view = v;
+    view.x = x.data(), view.v_prev_half = v_prev.data(), view.v_next_half = v_next.data();
+    valid = true, written = already_written;
+  }
+};
+
 class RunLoop {
  public:
   RunLoop(const Model& model, SolverAdapter& solver, const std::string& dir, const RunOptions& options)
@@ -132,9 +149,10 @@ class RunLoop {
     if (it != model_.mesh.node_groups.end()) tip_ = &it->second;
     for (const auto& [name, nodes] : model_.mesh.node_groups)
       if (nodes.size() == 1) probes_.emplace_back(name, nodes.front());
-    n_steps_ = static_cast<long>(std::ceil(sc_.time.end / dt - 1e-9));
-    output_every_ = std::max(1L, std::lround(sc_.output.interval / dt));
-    history_every_ = std::max(1L, std::lround(sc_.output.history_interval / dt));
+    n_steps_ = static_cast<long>(step_count(sc_.time.end, dt));  // time_step refused counts a long cannot hold
+    output_every_ = steps_between(sc_.output.interval, dt, n_steps_);
+    history_every_ = steps_between(sc_.output.history_interval, dt, n_steps_);
+    energy_floor_ = model_.energy_floor();
   }
 
   void set_up_outputs() {
@@ -154,6 +172,7 @@ class RunLoop {
     summary_["dt_lmin_over_cL"] = springmass::characteristic_time_step(model_.mesh, model_.membrane);
     solver_.add_summary(summary_);
     if (!root_) return;
+    remove_previous_run_outputs(dir_);  // a reused DIR: no stale state beside the new series
     fs::create_directories(fs::path(dir_) / "states");
     // The scene as run: `inflate run DIR/scene.json` reruns it.
     if (!sc_.source.is_null()) write_json_atomically((fs::path(dir_) / "scene.json").string(), sc_.source);
@@ -228,8 +247,16 @@ class RunLoop {
     const bool diverged = check_divergence(v);
     if (!diverged && !final_step) check_steady(v, umax, vmax);
     const bool last = final_step || status_ != "finished";
-    if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last) && std::isfinite(eb.kinetic))
+    const bool finite = std::isfinite(eb.kinetic) && !solver_.non_finite();
+    if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last) && finite) {
       write_state(v);
+      kept_.written = true;
+    } else if ((sc_.output.vtu || sc_.output.dxf) && last && kept_.valid && !kept_.written) {
+      write_state(kept_.view);  // blew up: the last finite state instead of a non-finite one
+      summary_["last_state_time"] = kept_.view.time;
+    }
+    if ((sc_.output.vtu || sc_.output.dxf) && finite && !last && solver_.writes_given_state())
+      kept_.keep(v, 3 * static_cast<std::size_t>(model_.mesh.num_nodes()), v.step % output_every_ == 0);
     last_observed_time_ = v.time;
     if (last) final_positions_.assign(v.x, v.x + 3 * model_.mesh.num_nodes());
   }
@@ -265,11 +292,11 @@ class RunLoop {
   bool check_divergence(const mechanics::StepView& v) {
     const mechanics::EnergyBook& eb = solver_.energy();
     const bool non_finite = solver_.non_finite() || !std::isfinite(eb.strain);
-    if (!non_finite && !(v.step >= 20 && eb.relative_balance_error() > sc_.energy_error_limit)) return false;
+    if (!non_finite && !(v.step >= 20 && eb.relative_balance_error(energy_floor_) > sc_.energy_error_limit)) return false;
     status_ = "diverged";
     std::ostringstream m;
     m << "diverged at t = " << v.time << " s (step " << v.step << "): "
-      << (non_finite ? "non-finite state" : "energy balance error " + std::to_string(eb.relative_balance_error()))
+      << (non_finite ? "non-finite state" : "energy balance error " + std::to_string(eb.relative_balance_error(energy_floor_)))
       << "; dt = " << solver_.dt() << " s, stable bound " << solver_.stable_bound() << " s";
     message_ = m.str();
     return true;
@@ -335,7 +362,7 @@ class RunLoop {
     s["external_work"] = eb.external_work;
     s["damping_dissipation"] = eb.damping_dissipation;
     s["contact_work"] = eb.contact_work;
-    s["energy_balance_error_rel"] = eb.relative_balance_error();
+    s["energy_balance_error_rel"] = eb.relative_balance_error(energy_floor_);
     s["residual_rel"] = residual_;
     double v_total = 0;
     for (const LoadRegion& r : model_.loads) v_total += mechanics::enclosed_volume(r.surface, xf.data());
@@ -361,7 +388,12 @@ class RunLoop {
       geometry::write_dxf((fs::path(dir_) / "states.dxf").string(), model_.mesh.triangles, dxf_layers_);
       s["dxf_layers"] = dxf_layers_.size();
     }
-    if (options_.annotate && result.complete) options_.annotate(s, model_);
+    // An annotation (e.g. the exact Hencky deflection) that fails must not lose the run it annotates.
+    if (options_.annotate && result.complete) try {
+        options_.annotate(s, model_);
+      } catch (const std::exception& e) {
+        s["annotation_error"] = e.what();
+      }
     if (root_) write_json_atomically((fs::path(dir_) / "summary.json").string(), s);
     result.summary = s;
     result.final_positions = final_positions_;
@@ -398,8 +430,10 @@ class RunLoop {
   std::string status_ = "finished", message_;
   double residual_ = std::nan("");
   double max_penetration_ = 0;
+  double energy_floor_ = 0;  // [J] Model::energy_floor(), the balance error's smallest scale
   double last_observed_time_ = 0;
   std::vector<double> final_positions_;
+  KeptState kept_;
   const clock::time_point wall0_ = clock::now();
   clock::time_point last_progress_ = wall0_;
 };

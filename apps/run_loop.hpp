@@ -53,6 +53,9 @@ class SolverAdapter {
   // Writes one state; the serial adapters use write_serial_state, the distributed one a .pvtu.
   // Returns the file written relative to dir ("" if this rank writes none).
   virtual std::string write_state(const std::string& dir, int index, const mechanics::StepView& view);
+  // False if write_state writes the solver's current state whatever the view (the distributed
+  // adapter): then an earlier, kept state cannot be written.
+  virtual bool writes_given_state() const { return true; }
   virtual void add_summary(nlohmann::json& summary) const {}        // at the start of the run
   virtual void add_final_summary(nlohmann::json& summary) const {}  // at the end
   // The .vtu of one state from full arrays: reference points, point data displacement, velocity,

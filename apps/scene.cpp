@@ -49,9 +49,9 @@ MeshSpec parse_mesh_section(Section& m) {
     spec.structured = m.boolean("structured", spec.shape == "tube");
   }
   if (spec.shape == "tube" || spec.shape == "torus") {
-    const double c = m.number("compartments", 1);
-    if (!(c >= 1 && c == std::floor(c))) m.fail("compartments", "must be a whole number >= 1");
-    spec.compartments = static_cast<int>(c);
+    // The mesh builders refuse more compartments than the length holds; 10^6 bounds the count
+    // before that check.
+    spec.compartments = static_cast<int>(m.integer("compartments", 1, 1, 1000000));
   }
   if (spec.shape == "tube" && !paper) {
     const std::string closures = m.text("closures", "membrane");
@@ -207,9 +207,7 @@ contact::ContactParams parse_contact_section(Section& m) {
   c.friction = m.number("friction", 0);
   c.friction_velocity = m.number("friction_velocity", c.friction_velocity);
   c.inside_tolerance = m.number("inside_tolerance", c.inside_tolerance);
-  const double rings = m.number("exclude_rings", 0);
-  if (rings != std::floor(rings)) m.fail("exclude_rings", "must be a whole number");
-  c.exclude_rings = static_cast<int>(rings);
+  c.exclude_rings = static_cast<int>(m.integer("exclude_rings", 0, 0, 1000));  // rings of a few elements
   c.cell_factor = m.number("cell_factor", c.cell_factor);
   // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); default (-1) set by
   // the model from the mesh: max(0.5 h*, mean edge / 4).
@@ -298,12 +296,7 @@ OutputSpec parse_output_section(Section& m, double end_time) {
 
 // The table of contents of a scene: one section after the other (README "Scene files").
 Scene parse_scene(const std::string& text, const std::string& file) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw SceneError(file, "", std::string("not valid JSON: ") + e.what());
-  }
+  json root = parse_scene_json(text, file);
   Scene sc;
   sc.file = file;
   sc.source = root;

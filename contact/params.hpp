@@ -45,7 +45,7 @@ struct ContactParams {
   // by one edge, and so on.
   int exclude_rings = 0;
   BroadPhase broad_phase = BroadPhase::spatial_hash;
-  // [-], > 0: hash cell edge = cell_factor * max(h* + skin, mean current edge length).
+  // [-], in [0.1, 10]: hash cell edge = cell_factor * max(h* + skin, mean current edge length).
   double cell_factor = 1.0;
   // s [m], >= 0: Verlet skin of the candidate list (contact/README.md §5). 0 (default): the
   // broad phase is rebuilt every add_forces() call. > 0: candidate pairs are collected with the

@@ -68,6 +68,9 @@ void validate(const NetworkSpec& net) {
   if (!(net.gas.R > 0)) bad("gas.R", "must be > 0, got " + num(net.gas.R));
   if (!(net.ambient_pressure >= 0)) bad("ambient_pressure", "must be >= 0, got " + num(net.ambient_pressure));
   if (!(net.ambient_temperature > 0)) bad("ambient_temperature", "must be > 0, got " + num(net.ambient_temperature));
+  if (net.compartments.size() > static_cast<std::size_t>(max_compartments))
+    bad("compartments", std::to_string(net.compartments.size()) + " given, at most " + std::to_string(max_compartments) +
+                            " are supported");
   const int n = static_cast<int>(net.compartments.size());
   if (n == 0) bad("compartments", "at least one compartment is required");
   for (int j = 0; j < n; ++j) {
@@ -98,6 +101,16 @@ void validate(const NetworkSpec& net) {
         if (c.closure_upstream == -1 && net.supply.kind != SupplySpec::Kind::reservoir)
           bad(key + ".closure_upstream", "the closure needs an upstream pressure: a reservoir supply or a compartment");
         break;
+    }
+  }
+  // Closure upstream chains must end at the supply or a non-closure compartment: following them
+  // from any compartment, n steps without an end is a cycle.
+  for (int j = 0; j < n; ++j) {
+    int k = j;
+    for (int hops = 0; k >= 0 && net.compartments[k].mode == VolumeMode::closure; ++hops) {
+      if (hops > n)
+        bad("compartments[" + std::to_string(j) + "].closure_upstream", "the closure upstream references form a cycle");
+      k = net.compartments[k].closure_upstream;
     }
   }
   for (std::size_t i = 0; i < net.connections.size(); ++i) {
@@ -241,7 +254,7 @@ void GasModel::volumes(double t, const S* m, const S* U, S* P, S* V, bool* rigid
 
 template <class S>
 void GasModel::rhs_impl(double t, const S* y, S* dydt, const S* time, GasState* diag) const {
-  constexpr int max_n = 64;
+  constexpr int max_n = max_compartments;  // validate() refuses more
   if (n_ > max_n) throw errors::ParameterError("compartments", "at most 64 are supported");
   const auto& g = spec_.gas;
   const double k = g.k, cp = g.cp(), cv = g.cv(), pa = spec_.ambient_pressure;
@@ -375,7 +388,7 @@ void GasModel::jacobian(double t, const double* y, double* J, double* dfdt) cons
 
 void GasModel::events(double t, const double* y, double* g) const {
   std::vector<double> m(n_), U(n_), P(n_), V(n_);
-  bool rigid_now[64];
+  bool rigid_now[max_compartments];
   for (int j = 0; j < n_; ++j) {
     m[j] = y[2 * j] * m_ref_[j];
     U[j] = y[2 * j + 1] * u_ref_[j];

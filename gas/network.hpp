@@ -65,8 +65,14 @@ struct NetworkSpec {
   std::vector<VentSpec> vents;
 };
 
+// The most compartments a network may have: the right-hand side keeps its per-compartment
+// values on the stack and the implicit integrators factor a dense 2n x 2n Jacobian.
+constexpr int max_compartments = 64;
+
 // Throws std::invalid_argument("<key>: <problem>") for the first invalid value (negative volumes,
-// areas, masses or temperatures, r outside [0, 1), a supply below ambient with nothing to vent...).
+// areas, masses or temperatures, r outside [0, 1), a supply below ambient with nothing to vent,
+// more than max_compartments, closure upstreams that form a cycle...): everything GasModel needs,
+// so that a scene is refused before any output exists.
 void validate(const NetworkSpec& net);
 
 // Quantities derived from a state, per compartment / connection.

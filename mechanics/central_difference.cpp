@@ -7,8 +7,9 @@
 
 namespace mechanics {
 
-double EnergyBook::relative_balance_error() const {
-  const double scale = std::max({std::abs(external_work), initial_strain, kinetic + strain, 1e-300});
+double EnergyBook::relative_balance_error(double floor) const {
+  const double scale = std::max({std::abs(external_work), std::abs(contact_work), damping_dissipation, initial_strain,
+                                 kinetic + strain, peak_energy, floor, 1e-300});
   return std::abs(balance_error()) / scale;
 }
 
@@ -18,6 +19,7 @@ void book_step(EnergyBook& book, const StepSums& s, double dt, double alpha) {
   book.damping_dissipation += alpha * s.kinetic2 * dt;  // c v_n . v_n dt with c = alpha m
   book.external_work += s.power_ext * dt;
   book.contact_work += s.power_extra * dt;
+  book.peak_energy = std::max(book.peak_energy, book.kinetic + book.strain);  // strain as last evaluated
 }
 
 CentralDifference::CentralDifference(std::vector<double> masses, std::vector<double> x0, double dt, double alpha)

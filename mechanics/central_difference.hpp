@@ -34,11 +34,17 @@ struct EnergyBook {
   double initial_strain = 0;       // strain energy at t_0 (non-zero for folded states)
   double contact_work = 0;         // work of the extra (contact, hinge) forces since t_0: minus
                                    // the penalty energy stored and the contact damping dissipated
+  double peak_energy = 0;          // the largest kinetic + strain booked so far (book_step)
   double balance_error() const {
     return kinetic_balance + strain + damping_dissipation - external_work - contact_work - initial_strain;
   }
-  // |balance error| relative to the largest energy that has entered the system.
-  double relative_balance_error() const;
+  // |balance error| over a scale that cannot vanish: the largest of the work done (external,
+  // contact), the energy dissipated, the initial strain energy, the current and the peak
+  // kinetic + strain energy, and `floor` [J], an energy of the problem below which nothing is
+  // physical (the run loop passes Model::energy_floor()). Dividing by the current energies alone
+  // declared an unloaded disc diverged: its energies are round-off (~1e-28 J), and so is the
+  // error, and their ratio is anything (papers/derivations.md §4, divergence).
+  double relative_balance_error(double floor = 0) const;
 };
 
 // Sums of one velocity update over a range of dofs (a distributed solver adds them over ranks).

@@ -17,7 +17,17 @@ void annotate_hencky(nlohmann::json& summary, const inflate_app::Model& model, b
     return;
   const auto& m = model.membrane.material;
   const double p = sc.pressure[0].gauge;
-  const auto exact = solve_hencky(m.poisson_ratio);
+  HenckySolution exact;
+  try {
+    exact = solve_hencky(m.poisson_ratio);
+  } catch (const std::exception& e) {
+    // The shooting finds no Hencky solution for some valid materials (nu = -0.9): the run stands,
+    // the comparison is marked unavailable with the reason.
+    summary["hencky_centre_deflection"] = nullptr;
+    summary["hencky_unavailable"] = e.what();
+    if (!quiet) std::cerr << "[inflate run] Hencky's exact solution is unavailable: " << e.what() << "\n";
+    return;
+  }
   const double w = exact.centre_deflection(sc.mesh.radius, p, m.youngs_modulus, m.thickness);
   const double got = summary.value("displacement_centre_z", 0.0);
   summary["hencky_centre_deflection"] = w;
