@@ -1,5 +1,5 @@
 // inflate_fem_mpi: the distributed FE run (issue #6 item 4), the worker that runs under mpirun:
-//   mpirun -np N inflate_fem_mpi SCENE -o DIR [--quiet]
+//   mpirun -np N inflate_fem_mpi SCENE -o DIR [--quiet] [--allow-large]
 // (as root add --allow-run-as-root; --oversubscribe for more ranks than cores). Same scenes as
 // `inflate run SCENE --solver fem` (pressure-driven; no gas, contact or lids), outputs described
 // in apps/fem_mpi_run.hpp. Exit codes as inflate's: 0 success, 1 a failed run, 2 bad input.
@@ -23,9 +23,11 @@ int main(int argc, char** argv) {
   CLI::App app{"inflate_fem_mpi: the FE reference's explicit solver on the ranks of mpirun (fully distributed triangulation)"};
   std::string scene_path, out_dir;
   bool quiet = false;
+  inflate_app::WorkLimits limits;  // apps/guards.hpp, as `inflate run`
   app.add_option("scene", scene_path, "scene file (JSON), pressure-driven")->required();
   app.add_option("-o,--output", out_dir, "output directory")->required();
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.add_flag("--allow-large", limits.allow_large, "run a scene above the memory or step limits");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -34,8 +36,9 @@ int main(int argc, char** argv) {
   }
   try {
     // validated (model, solver, time step) before DIR exists
-    const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene(scene_path));
+    const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene(scene_path), limits);
     const auto adapter = inflate_app::make_fem_mpi_adapter(model);
+    inflate_app::check_output_dir(out_dir);  // on every rank: a rank that threw alone would leave the others waiting
     inflate_app::RunOptions opt;
     opt.quiet = quiet;
     opt.annotate = [quiet, root](nlohmann::json& summary, const inflate_app::Model& m) {

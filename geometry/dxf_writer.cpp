@@ -96,7 +96,10 @@ void write_dxf(const std::string& path, const std::vector<std::array<int, 3>>& t
   }
   w.tableEnd();
   w.tableStyle(1);
-  dxf.writeStyle(w, DL_StyleData("standard", 0, 2.5, 1.0, 0.0, 0, 2.5, "txt", ""));
+  // "Standard", spelled so: dxflib records this style's handle only under that exact name and
+  // writes it into the DIMSTYLE table (group 340); under any other name it wrote an uninitialised
+  // member there, and two runs of one scene gave different states.dxf files.
+  dxf.writeStyle(w, DL_StyleData("Standard", 0, 2.5, 1.0, 0.0, 0, 2.5, "txt", ""));
   w.tableEnd();
   dxf.writeView(w);
   dxf.writeUcs(w);

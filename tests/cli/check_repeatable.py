@@ -1,0 +1,60 @@
+"""check_repeatable.py INFLATE SCENE WORKDIR: byte-for-byte repeatability (issue #16 item 6).
+
+Runs one gas-coupled scene with self-contact (the one-fold tube of the main job: gas inflow, velcro
+opening, contact in the fold, DXF output) twice for a few hundred steps and compares every output
+file byte for byte; summary.json may differ only in the wall time. A short run: the point is that
+nothing (thread scheduling, uninitialised memory, hash order, time stamps) makes two runs differ."""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+inflate, base_scene, work = sys.argv[1:4]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+scene = json.load(open(base_scene))
+scene["time"]["end"] = 2e-3  # ~450 steps, under a second
+scene["output"] = {"interval": 5e-4, "dxf": True}
+scene_path = os.path.join(work, "scene.json")
+json.dump(scene, open(scene_path, "w"), indent=1)
+
+dirs = [os.path.join(work, f"run{k}") for k in (1, 2)]
+for d in dirs:
+    subprocess.run([inflate, "run", scene_path, "-o", d, "--quiet"], check=True)
+
+
+def files(d):
+    out = []
+    for root, _, names in os.walk(d):
+        out += [os.path.relpath(os.path.join(root, n), d) for n in names]
+    return sorted(out)
+
+
+a, b = files(dirs[0]), files(dirs[1])
+assert a == b, (a, b)
+assert "series.pvd" in a and "states.dxf" in a and len([f for f in a if f.startswith("states/")]) >= 4, a
+# the scene exercises what it should: contact pairs and gas pressures
+rows = list(csv.DictReader(open(os.path.join(dirs[0], "history.csv"))))
+assert max(int(r["contact_pairs"]) for r in rows) > 0, "no contact in the run"
+assert float(rows[-1]["p_gauge_c0"]) > 0, "no gas pressure in the run"
+
+wall_keys = {"wall_time_s"}  # the only output that is a measurement of the machine
+for name in a:
+    x = open(os.path.join(dirs[0], name), "rb").read()
+    y = open(os.path.join(dirs[1], name), "rb").read()
+    if name == "summary.json":
+        sx, sy = json.loads(x), json.loads(y)
+        assert wall_keys <= set(sx), sorted(sx)
+        for k in wall_keys:
+            sx.pop(k), sy.pop(k)
+        assert json.dumps(sx, sort_keys=True) == json.dumps(sy, sort_keys=True), \
+            [k for k in sx if sx.get(k) != sy.get(k)]
+        # and byte for byte apart from the wall-time line
+        lx = [l for l in x.splitlines() if b'"wall_time_s"' not in l]
+        ly = [l for l in y.splitlines() if b'"wall_time_s"' not in l]
+        assert lx == ly, name
+    else:
+        assert x == y, f"{name} differs between two runs of the same scene"
+print(f"repeatable: {len(a)} files identical in two runs ({len(rows)} history rows)")
