@@ -29,6 +29,16 @@ add_test(NAME cli_contract
   COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate> INFLATE_FEM_MPI=$<TARGET_FILE:inflate_fem_mpi> PYTHON=${INFLATE_PYTHON}
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_contract PROPERTIES LABELS unit)
+# Issue #16: guards before work, exact errors for bad input, verdicts and outputs that are not lost.
+add_test(NAME cli_guards
+  COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate> PYTHON=${INFLATE_PYTHON}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_guards.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_guards_work)
+set_tests_properties(cli_guards PROPERTIES LABELS unit)
+# Byte-for-byte repeatability of a gas-coupled run with self-contact (issue #16 item 6).
+add_test(NAME cli_repeatable
+  COMMAND ${INFLATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_repeatable.py $<TARGET_FILE:inflate>
+          ${PROJECT_SOURCE_DIR}/scenes/one_fold_tube.json ${CMAKE_CURRENT_BINARY_DIR}/cli_repeatable_work)
+set_tests_properties(cli_repeatable PROPERTIES LABELS unit)
 # The case registry against its documentation: README.md's case table names exactly the cases of
 # `inflate verify --list`, and every case folder has its README.md.
 add_test(NAME verification_registry
