@@ -43,8 +43,11 @@ class StrictBuilder : public nlohmann::json_sax<json> {
   // The key path of the value being read: "gas.compartments[3].volume".
   std::string path() const {
     std::string p;
-    for (const Frame& f : stack_) {
-      if (f.node->is_array()) p += "[" + std::to_string(f.node->size()) + "]";
+    for (std::size_t i = 0; i < stack_.size(); ++i) {
+      const Frame& f = stack_[i];
+      // an array's open child is its last element; a value being read would be the next
+      const std::size_t n = f.node->size();
+      if (f.node->is_array()) p += "[" + std::to_string(i + 1 < stack_.size() ? n - 1 : n) + "]";
       else if (!f.key.empty()) p += (p.empty() ? "" : ".") + f.key;
     }
     return p;

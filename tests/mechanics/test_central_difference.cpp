@@ -117,3 +117,24 @@ BOOST_AUTO_TEST_CASE(steady_rule_needs_three_checks_in_a_row_on_its_cadence) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+// The relative balance error's scale cannot vanish (issue #16): an unloaded membrane's energies
+// and balance error are both round-off, and their ratio is no verdict.
+BOOST_AUTO_TEST_SUITE(balance_scale)
+
+BOOST_AUTO_TEST_CASE(round_off_energies_are_measured_against_the_floor) {
+  mechanics::EnergyBook e;
+  e.kinetic_balance = e.kinetic = 1e-28;  // round-off of an unloaded disc
+  BOOST_TEST(e.relative_balance_error() == 1.0);           // against itself: "diverged"
+  BOOST_TEST(e.relative_balance_error(1e-13) == 1e-15, boost::test_tools::tolerance(1e-12));  // against the floor
+  // the peak energy seen keeps the scale when the current energies pass through zero
+  e.kinetic_balance = e.kinetic = 0;
+  e.strain = 0;
+  e.external_work = 0;
+  e.peak_energy = 2.0;
+  e.damping_dissipation = 1.0;
+  e.initial_strain = 0.0;
+  BOOST_TEST(e.relative_balance_error() == 0.5);  // |1 - 0| / max(peak 2, dissipated 1)
+}
+
+BOOST_AUTO_TEST_SUITE_END()

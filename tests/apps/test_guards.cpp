@@ -1,0 +1,108 @@
+// Guards before work (apps/guards.hpp) and the strict JSON reader (apps/json_section.hpp): the
+// estimates are close to what gmsh makes, the counts are done in double, and bad JSON is named
+// by its key path.
+
+#include "apps/guards.hpp"
+#include "apps/json_section.hpp"
+#include "apps/mesh_builder.hpp"
+
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+
+using namespace inflate_app;
+
+namespace {
+
+std::string json_error(const std::string& text) {
+  try {
+    parse_scene_json(text, "s.json");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_SUITE(guards)
+
+BOOST_AUTO_TEST_CASE(strict_json_names_the_key_path) {
+  BOOST_TEST(json_error(R"({"a": {"b": [1, {"c": 1, "c": 2}]}})") ==
+             "s.json: a.b[1].c: is given twice in the same object (JSON would silently keep the last)");
+  BOOST_TEST(json_error("{\"a\": 1,\n \"b\": [0, 1e400]}") ==
+             "s.json: b[1]: 1e400 (line 2) is beyond the range of a double (about 1.8e308)");
+  BOOST_TEST(json_error("{\"a\": ").find("s.json: a: not valid JSON") == 0);
+  // the same key in different objects is fine; the document is the one nlohmann would build
+  const json j = parse_scene_json(R"({"a": {"x": 1}, "b": {"x": [true, null, "s", 2.5, -3]}})", "s.json");
+  BOOST_TEST(j == json::parse(R"({"a": {"x": 1}, "b": {"x": [true, null, "s", 2.5, -3]}})"));
+}
+
+BOOST_AUTO_TEST_CASE(integers_are_checked_before_conversion) {
+  const json j = json::parse(R"({"big": 1e10, "huge": 18446744073709551615, "half": 2.5, "neg": -5, "ok": 7, "zero": 0})");
+  auto err = [&](const std::string& key, long lo, long hi) {
+    Section s(j, "x", "s.json");
+    try {
+      s.integer(key, 1, lo, hi);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  BOOST_TEST(err("big", 1, 1000000) == "s.json: x.big: must be a whole number in [1, 1000000], got 1e+10");
+  BOOST_TEST(err("huge", 1, 1000000).find("got 18446744073709551615") != std::string::npos);
+  BOOST_TEST(err("half", 1, 10) == "s.json: x.half: must be a whole number, got 2.5");
+  BOOST_TEST(err("neg", 1, 10).find("got -5") != std::string::npos);
+  BOOST_TEST(err("zero", 1, 10).find("got 0") != std::string::npos);
+  BOOST_TEST(err("ok", 1, 10).empty());
+  Section s(j, "x", "s.json");
+  BOOST_TEST(s.integer("ok", 1, 1, 10) == 7);
+  BOOST_TEST(s.integer("absent", 3, 1, 10) == 3);
+}
+
+BOOST_AUTO_TEST_CASE(mesh_estimate_is_close_to_gmsh) {
+  for (const char* shape : {"disc", "sphere"}) {
+    MeshSpec spec;
+    spec.shape = shape;
+    spec.radius = 0.1;
+    spec.edge_length = 0.01;
+    const MeshEstimate e = estimate_mesh(spec);
+    const geometry::Mesh mesh = build_mesh(spec);
+    BOOST_TEST_CONTEXT(shape) {
+      BOOST_TEST(std::abs(e.triangles / mesh.num_triangles() - 1) < 0.25, e.triangles << " vs " << mesh.num_triangles());
+      BOOST_TEST(std::abs(e.nodes / mesh.num_nodes() - 1) < 0.25, e.nodes << " vs " << mesh.num_nodes());
+    }
+  }
+  MeshSpec tube;
+  tube.shape = "tube";
+  tube.radius = 0.01;
+  tube.length = 2e307;
+  tube.edge_length = 0.004;
+  BOOST_TEST(!std::isfinite(estimate_mesh(tube).triangles));
+  WorkLimits lifted;
+  lifted.allow_large = true;
+  BOOST_CHECK_THROW(check_mesh_size(tube, "t.json", lifted), SceneError);  // the hard limit stays
+}
+
+BOOST_AUTO_TEST_CASE(steps_are_counted_in_double) {
+  BOOST_TEST(step_count(1.0, 0.1) == 10.0);  // 1e-9 of a step absorbs the round-off of end = k dt
+  BOOST_TEST(step_count(1e20, 1e-5) == 1e25, boost::test_tools::tolerance(1e-12));
+  WorkLimits limits;
+  BOOST_CHECK_NO_THROW(check_steps(1e6, "s.json", "time.end", "", limits));
+  BOOST_CHECK_THROW(check_steps(1e10, "s.json", "time.end", "", limits), SceneError);
+  limits.allow_large = true;
+  BOOST_CHECK_NO_THROW(check_steps(1e10, "s.json", "time.end", "", limits));
+  BOOST_CHECK_THROW(check_steps(1e20, "s.json", "time.end", "", limits), SceneError);
+  BOOST_TEST(steps_between(1e300, 1e-5, 100) == 101);  // first and last step only
+  BOOST_TEST(steps_between(0.001, 1e-4, 100) == 10);
+  BOOST_TEST(steps_between(1e-9, 1e-4, 100) == 1);
+}
+
+BOOST_AUTO_TEST_CASE(output_folder_is_checked_before_work) {
+  BOOST_CHECK_THROW(check_output_dir(""), SceneError);
+  BOOST_CHECK_THROW(check_output_dir("/proc/inflate_unit_test/out"), SceneError);
+  BOOST_CHECK_NO_THROW(check_output_dir("inflate_unit_test_not_created/x"));
+  BOOST_TEST(!std::filesystem::exists("inflate_unit_test_not_created"));
+}
+
+BOOST_AUTO_TEST_SUITE_END()
