@@ -196,11 +196,7 @@ GasScene parse_gas_scene(const std::string& text, const std::string& file) {
 }
 
 GasScene load_gas_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path, "", "cannot be read (no such file or no permission)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_gas_scene(ss.str(), path);
+  return parse_gas_scene(read_scene_file(path), path);
 }
 
 }  // namespace inflate_app

@@ -1,6 +1,7 @@
 #include "apps/json_section.hpp"
 
 #include <algorithm>
+#include <fstream>
 
 namespace inflate_app {
 
@@ -99,6 +100,20 @@ class StrictBuilder : public nlohmann::json_sax<json> {
 };
 
 }  // namespace
+
+std::string read_scene_file(const std::string& path) {
+  constexpr std::size_t max_bytes = 256u << 20;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, "", "cannot be read (no such file or no permission)");
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes) throw SceneError(path, "", "is larger than 256 MB: not a scene file");
+  }
+  if (in.bad()) throw SceneError(path, "", "cannot be read (a folder, or an I/O error)");
+  return text;
+}
 
 json parse_scene_json(const std::string& text, const std::string& file) {
   json root;

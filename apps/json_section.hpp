@@ -24,6 +24,9 @@ using nlohmann::json;
 // SceneError(file, key path where the parser stopped, problem with the line). Every scene reader
 // (run, mesh, gas) parses through it.
 json parse_scene_json(const std::string& text, const std::string& file);
+// The text of a scene file; SceneError(path, "", ...) if it cannot be read or is larger than
+// 256 MB (a scene of 30 000 gas compartments is 2 MB; /dev/zero would never end).
+std::string read_scene_file(const std::string& path);
 
 // A JSON object seen through its key path; remembers which keys were read so that unknown keys
 // can be reported.

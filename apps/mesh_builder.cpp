@@ -154,11 +154,7 @@ std::vector<geometry::Vec3> build_folded(const geometry::Mesh& mesh, const MeshS
 }
 
 MeshScene load_mesh_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path, "", "cannot be read (no such file or no permission)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json root = parse_scene_json(ss.str(), path);
+  json root = parse_scene_json(read_scene_file(path), path);
   MeshScene sc;
   sc.file = path;
   Section top(root, "", sc.file);

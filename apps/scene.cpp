@@ -369,11 +369,7 @@ Scene patched(const Scene& base, const json& patch) {
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(path, "", "cannot be read (no such file or no permission)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_scene(ss.str(), path);
+  return parse_scene(read_scene_file(path), path);
 }
 
 }  // namespace inflate_app

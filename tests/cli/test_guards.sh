@@ -126,6 +126,11 @@ edit "$gas" closure_cycle 's["gas"]["compartments"][0]["closure_upstream"] = "ch
 refused gas closure_cycle "gas.compartments[0].closure_upstream" "cycle"
 edit "$gas" gas_65 's["gas"]["compartments"] = [{"name": "c%d" % i, "volume": 1e-3, "initial_pressure": 1e5} for i in range(65)]; s["gas"].pop("connections"); s["gas"].pop("supply")'
 refused gas gas_65 "gas.compartments" "at most 64"
+# a scene "file" that never ends, and a folder as the scene
+"$INFLATE" run /dev/zero -o "$work/out_zero" --quiet 2>"$work/zero.err"
+if [ $? -eq 2 ] && grep -q "^inflate: bad input: /dev/zero: is larger than 256 MB" "$work/zero.err" && [ ! -e "$work/out_zero" ]; then ok; else bad "/dev/zero as the scene: $(cat "$work/zero.err")"; fi
+"$INFLATE" gas "$work" -o "$work/out_folder" --quiet 2>"$work/folder.err"
+if [ $? -eq 2 ] && grep -q "^inflate: bad input: $work: cannot be read" "$work/folder.err"; then ok; else bad "a folder as the scene: $(cat "$work/folder.err")"; fi
 # output folders: empty, under a file, where nothing can be created -> exit 2 before any work
 touch "$work/a_file"
 mkdir -p "$work/cwd"
