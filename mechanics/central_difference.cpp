@@ -7,8 +7,9 @@
 
 namespace mechanics {
 
-double EnergyBook::relative_balance_error() const {
-  const double scale = std::max({std::abs(external_work), initial_strain, kinetic + strain, 1e-300});
+double EnergyBook::relative_balance_error(double floor) const {
+  const double scale = std::max({std::abs(external_work), std::abs(contact_work), damping_dissipation, initial_strain,
+                                 kinetic + strain, peak_energy, floor, 1e-300});
   return std::abs(balance_error()) / scale;
 }
 
@@ -32,6 +33,7 @@ void book_step(EnergyBook& book, const StepSums& s, double dt, double alpha, boo
   book.carry_external = 0.5 * dt * s.ext_new;
   book.carry_contact = 0.5 * dt * s.extra_new;
   book.carry_damping = 0.5 * dt * alpha * s.damping_new;
+  book.peak_energy = std::max(book.peak_energy, book.kinetic + book.strain);  // strain as last evaluated
 }
 
 CentralDifference::CentralDifference(std::vector<double> masses, std::vector<double> x0, double dt, double alpha)

@@ -42,12 +42,18 @@ struct EnergyBook {
   // The first half of the last step's trapezoid, 1/2 dt F_n . v_{n+1/2} (and the damping's), [J]:
   // booked with the next step.
   double carry_external = 0, carry_contact = 0, carry_damping = 0;
+  double peak_energy = 0;          // the largest kinetic + strain booked so far (book_step)
   double balance_error() const {
     return kinetic_balance + strain + damping_dissipation - external_work - contact_work - initial_strain -
            initial_kinetic_balance;
   }
-  // |balance error| relative to the largest energy that has entered the system.
-  double relative_balance_error() const;
+  // |balance error| over a scale that cannot vanish: the largest of the work done (external,
+  // contact), the energy dissipated, the initial strain energy, the current and the peak
+  // kinetic + strain energy, and `floor` [J], an energy of the problem below which nothing is
+  // physical (the run loop passes Model::energy_floor()). Dividing by the current energies alone
+  // declared an unloaded disc diverged: its energies are round-off (~1e-28 J), and so is the
+  // error, and their ratio is anything (papers/derivations.md §4, divergence).
+  double relative_balance_error(double floor = 0) const;
 };
 
 // Sums of one velocity update over a range of dofs (a distributed solver adds them over ranks).
