@@ -16,24 +16,7 @@ namespace inflate_app {
 
 namespace {
 
-// The cell fields of a state, the same for every solver, one element after the other.
-struct CellFields {
-  geometry::VtuField strain{"strain", 9, {}}, stress{"stress", 9, {}}, principal{"principal_stress", 2, {}},
-      wrinkle{"wrinkle_state", 1, {}};
-  // strain, stress: 3x3 in reference coordinates; local_stress (S_x, S_y, S_xy) [Pa] for the
-  // principal values (sigma_1, sigma_2); state 0 taut, 1 wrinkled, 2 slack.
-  void add(const std::array<double, 9>& strain_global, const std::array<double, 9>& stress_global,
-           const std::array<double, 3>& local_stress, int state) {
-    strain.values.insert(strain.values.end(), strain_global.begin(), strain_global.end());
-    stress.values.insert(stress.values.end(), stress_global.begin(), stress_global.end());
-    const double m = 0.5 * (local_stress[0] + local_stress[1]);
-    const double r = std::hypot(0.5 * (local_stress[0] - local_stress[1]), local_stress[2]);
-    principal.values.push_back(m + r);
-    principal.values.push_back(m - r);
-    wrinkle.values.push_back(state);
-  }
-  std::vector<geometry::VtuField> fields() const { return {strain, stress, principal, wrinkle}; }
-};
+using CellFields = geometry::MembraneCellFields;  // the same fields for every solver
 
 class SpringmassAdapter final : public SolverAdapter {
  public:

@@ -3,6 +3,8 @@
 // parallel VTU output.
 #include "fem_reference/distributed_solver.hpp"
 
+#include "geometry/vtu_writer.hpp"
+
 #include "fem_reference/membrane_fe.hpp"
 #include "fem_reference/pressure_load.hpp"
 
@@ -481,36 +483,48 @@ std::string DistributedExplicitSolver::write_state(const std::string& dir, int i
   u.update_ghost_values();
   vel.update_ghost_values();
   acc.update_ghost_values();
-  const unsigned n_cells = d.tria.n_active_cells();
-  dealii::Vector<float> rank_id(n_cells), wrinkle(n_cells);
-  dealii::Vector<double> s1(n_cells), s2(n_cells);
-  const double* xp = d.x.begin();
-  for (std::size_t k = 0; k < d.cell_active_index.size(); ++k) {
-    int state = 0;
-    const std::array<double, 3> S = d.model->element_stress(xp, static_cast<int>(k), &state);
-    const double mean = 0.5 * (S[0] + S[1]), r = std::hypot(0.5 * (S[0] - S[1]), S[2]);
-    const unsigned i = d.cell_active_index[k];
-    rank_id[i] = static_cast<float>(d.rank);
-    wrinkle[i] = static_cast<float>(state);
-    s1[i] = mean + r;
-    s2[i] = mean - r;
+  // Each rank writes its owned cells over its local nodes (owned and ghost: the vectors' local
+  // storage) with geometry::write_vtu and the cell fields every solver writes
+  // (geometry::MembraneCellFields) plus "rank"; rank 0 writes the .pvtu record of the pieces.
+  std::vector<geometry::Vec3> points(d.n_local_nodes);
+  geometry::VtuField disp{"displacement", 3, {}}, velocity{"velocity", 3, {}}, accel{"acceleration", 3, {}};
+  for (int l = 0; l < d.n_local_nodes; ++l) {
+    for (int c = 0; c < 3; ++c) {
+      points[l][c] = d.x.local_element(3 * l + c) - u.local_element(3 * l + c);  // the reference (x ghosts are current)
+      disp.values.push_back(u.local_element(3 * l + c));
+      velocity.values.push_back(vel.local_element(3 * l + c));
+      accel.values.push_back(acc.local_element(3 * l + c));
+    }
   }
-  dealii::DataOut<dim, spacedim> out;
-  out.attach_dof_handler(d.dof_handler);
-  const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation> vector3(
-      3, dealii::DataComponentInterpretation::component_is_part_of_vector);
-  out.add_data_vector(u, std::vector<std::string>(3, "displacement"), dealii::DataOut<dim, spacedim>::type_dof_data, vector3);
-  out.add_data_vector(vel, std::vector<std::string>(3, "velocity"), dealii::DataOut<dim, spacedim>::type_dof_data, vector3);
-  out.add_data_vector(acc, std::vector<std::string>(3, "acceleration"), dealii::DataOut<dim, spacedim>::type_dof_data, vector3);
-  out.add_data_vector(rank_id, "rank", dealii::DataOut<dim, spacedim>::type_cell_data);
-  out.add_data_vector(wrinkle, "wrinkle_state", dealii::DataOut<dim, spacedim>::type_cell_data);
-  out.add_data_vector(s1, "principal_stress_1", dealii::DataOut<dim, spacedim>::type_cell_data);
-  out.add_data_vector(s2, "principal_stress_2", dealii::DataOut<dim, spacedim>::type_cell_data);
-  const dealii::MappingFE<dim, spacedim> mapping(dealii::FE_SimplexP<dim, spacedim>(1));
-  out.build_patches(mapping);
-  const std::string pvtu = out.write_vtu_with_pvtu_record((fs::path(dir) / "states").string() + "/", "state",
-                                                           static_cast<unsigned>(index), d.comm, 4);
-  return "states/" + fs::path(pvtu).filename().string();
+  std::vector<std::array<int, 3>> cells;
+  cells.reserve(d.cell_triangles.size());
+  for (const auto& t : d.cell_triangles) cells.push_back({d.global_to_local.at(t[0]), d.global_to_local.at(t[1]), d.global_to_local.at(t[2])});
+  geometry::MembraneCellFields fields;
+  geometry::VtuField rank_id{"rank", 1, {}};
+  const double* xp = d.x.begin();
+  for (int k = 0; k < d.model->num_cells(); ++k) {
+    int state = 0;
+    const std::array<double, 3> S = d.model->element_stress(xp, k, &state);
+    const auto frame = d.model->element_frame(k);
+    fields.add(geometry::in_plane_to_global(frame[0], frame[1], d.model->element_strain(xp, k), true),
+               geometry::in_plane_to_global(frame[0], frame[1], S, false), S, state);
+    rank_id.values.push_back(d.rank);
+  }
+  std::vector<geometry::VtuField> cell_fields = fields.fields();
+  cell_fields.push_back(rank_id);
+  const std::vector<geometry::VtuField> point_fields = {disp, velocity, accel};
+  char stem[64];
+  std::snprintf(stem, sizeof stem, "state_%04d", index);
+  const fs::path states = fs::path(dir) / "states";
+  geometry::write_vtu((states / (std::string(stem) + "." + std::to_string(d.rank) + ".vtu")).string(), points, cells,
+                      point_fields, cell_fields);
+  MPI_Barrier(d.comm);
+  if (d.rank == 0) {
+    std::vector<std::string> pieces;
+    for (int r = 0; r < d.n_ranks; ++r) pieces.push_back(std::string(stem) + "." + std::to_string(r) + ".vtu");
+    geometry::write_pvtu((states / (std::string(stem) + ".pvtu")).string(), pieces, point_fields, cell_fields);
+  }
+  return "states/" + std::string(stem) + ".pvtu";
 }
 
 }  // namespace fem_reference

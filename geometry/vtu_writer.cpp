@@ -1,5 +1,6 @@
 #include "geometry/vtu_writer.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -76,6 +77,37 @@ void write_atomically(const std::string& path, const std::string& text, const ch
 }
 
 }  // namespace
+
+void MembraneCellFields::add(const std::array<double, 9>& strain_global, const std::array<double, 9>& stress_global,
+                             const std::array<double, 3>& local_stress, int state) {
+  strain.values.insert(strain.values.end(), strain_global.begin(), strain_global.end());
+  stress.values.insert(stress.values.end(), stress_global.begin(), stress_global.end());
+  const double m = 0.5 * (local_stress[0] + local_stress[1]);
+  const double r = std::hypot(0.5 * (local_stress[0] - local_stress[1]), local_stress[2]);
+  principal.values.push_back(m + r);
+  principal.values.push_back(m - r);
+  wrinkle.values.push_back(state);
+}
+
+void write_pvtu(const std::string& path, const std::vector<std::string>& pieces,
+                const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields) {
+  std::ostringstream out;
+  auto declare = [&](const VtuField& f) {
+    out << "      <PDataArray type=\"Float64\" Name=\"" << xml_escape(f.name) << "\" NumberOfComponents=\""
+        << (f.components == 6 ? 9 : f.components) << "\"/>\n";
+  };
+  out << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      << "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData>\n";
+  for (const auto& f : point_fields) declare(f);
+  out << "    </PPointData>\n    <PCellData>\n";
+  for (const auto& f : cell_fields) declare(f);
+  out << "    </PCellData>\n    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n"
+      << "    </PPoints>\n";
+  for (const auto& p : pieces) out << "    <Piece Source=\"" << xml_escape(p) << "\"/>\n";
+  out << "  </PUnstructuredGrid>\n</VTKFile>\n";
+  write_atomically(path, out.str(), "write_pvtu");
+}
 
 void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
                const std::vector<std::array<int, 3>>& triangles,

@@ -31,6 +31,23 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
                const std::vector<std::array<int, 3>>& triangles,
                const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields);
 
+// The parallel record (.pvtu) of pieces written by write_vtu: the field names and component
+// counts of the pieces (values unused), the piece files relative to the .pvtu.
+void write_pvtu(const std::string& path, const std::vector<std::string>& pieces,
+                const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields);
+
+// The cell fields of a membrane state, the same for every solver and writer, element after
+// element: strain (3x3, Green-Lagrange or small strain) and stress (3x3, 2nd Piola-Kirchhoff),
+// both in reference (global) coordinates, principal_stress (sigma_1 >= sigma_2) from the local
+// (S_x, S_y, S_xy) [Pa], wrinkle_state (0 taut, 1 wrinkled, 2 slack).
+struct MembraneCellFields {
+  VtuField strain{"strain", 9, {}}, stress{"stress", 9, {}}, principal{"principal_stress", 2, {}},
+      wrinkle{"wrinkle_state", 1, {}};
+  void add(const std::array<double, 9>& strain_global, const std::array<double, 9>& stress_global,
+           const std::array<double, 3>& local_stress, int state);
+  std::vector<VtuField> fields() const { return {strain, stress, principal, wrinkle}; }
+};
+
 // A .pvd time series: each entry a (time, file relative to the .pvd) pair; write() rewrites the
 // whole collection so that a run stopped at any moment leaves a readable series.
 class PvdSeries {

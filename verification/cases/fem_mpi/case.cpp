@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <iostream>
 #include <sstream>
 
@@ -167,6 +168,42 @@ CaseResult fem_mpi_case(const CaseContext& ctx) {
   }
   r.at_least("2-rank run: states written", states, 5);
   r.at_most("2-rank run: states missing a .pvtu, a rank's .vtu or the .pvd entry", (states - records) + (2 * states - pieces) + (states - pvd_entries), 0);
+  // The same fields as the serial solver's .vtu: the last state's cell data of the two pieces
+  // against the serial one, order-free (sums over the cells of each component).
+  auto cell_sums = [](const std::vector<std::string>& files, const std::string& field) {
+    std::vector<double> sums;
+    for (const std::string& f : files) {
+      std::ifstream in(f);
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const std::size_t cells = text.find("<CellData>");
+      const std::size_t at = text.find("Name=\"" + field + "\"", cells);
+      if (cells == std::string::npos || at == std::string::npos) return std::vector<double>{};
+      const std::size_t nc = text.find("NumberOfComponents=\"", at) + 20;
+      const int comps = std::stoi(text.substr(nc));
+      std::istringstream values(text.substr(text.find('>', at) + 1, text.find("</DataArray>", at) - text.find('>', at) - 1));
+      sums.resize(comps, 0.0);
+      double v = 0;
+      for (int k = 0; values >> v; k = (k + 1) % comps) sums[k] += v;
+    }
+    return sums;
+  };
+  char last[64];
+  std::snprintf(last, sizeof last, "state_%04d", states - 1);
+  const std::string two_dir = ctx.out_dir + "/ranks_2/states/" + last;
+  double field_mismatch = 0;
+  for (const char* field : {"strain", "stress", "principal_stress", "wrinkle_state"}) {
+    const auto a = cell_sums({ctx.out_dir + "/serial/states/" + last + ".vtu"}, field);
+    const auto b = cell_sums({two_dir + ".0.vtu", two_dir + ".1.vtu"}, field);
+    if (a.empty() || a.size() != b.size()) {
+      field_mismatch = 1;
+      continue;
+    }
+    double scale = 0;
+    for (double x : a) scale = std::max(scale, std::abs(x));
+    for (std::size_t k = 0; k < a.size(); ++k) field_mismatch = std::max(field_mismatch, std::abs(a[k] - b[k]) / std::max(scale, 1e-300));
+  }
+  r.at_most("2-rank .vtu cell fields (strain, stress, principal_stress, wrinkle_state) vs serial: max |sum difference| / scale",
+            field_mismatch, 1e-8);
   const double sps1 = one.summary.value("steps_per_s", std::nan("")), sps2 = two.summary.value("steps_per_s", std::nan(""));
   r.data = {{"triangles", run.mesh.num_triangles()},
             {"nodes", n},
