@@ -13,10 +13,7 @@ FemProblem make_fem_problem(const inflate_app::Model& run) {
   const inflate_app::Scene& sc = run.scene;
   p.model = std::make_unique<fem_reference::MembraneFE>(run.mesh, sc.parts.front().material, sc.membrane.wrinkling);
   p.load = std::make_unique<fem_reference::PressureLoad>(run.loads.front().surface);
-  for (const inflate_app::FixedSpec& f : sc.fixed)
-    for (int node : run.mesh.node_groups.at(f.group))
-      for (int c = 0; c < 3; ++c)
-        if (f.components[c]) p.fixed.push_back({node, c});
+  p.fixed = run.fixed_dofs;  // resolved once by the model (node or element groups)
   const int n = run.mesh.num_nodes();
   p.reference.resize(3 * n);
   p.initial.resize(3 * n);
