@@ -235,12 +235,16 @@ class RunLoop {
   }
 
   // The dead loads, handed to the solver again only when one switches on or off.
+  // No allocation on the steps where nothing switches.
   void apply_body_forces(double t) {
-    std::vector<char> active(model_.body_forces.size());
-    for (std::size_t k = 0; k < active.size(); ++k) active[k] = model_.body_forces[k].active(t);
-    if (active == body_active_) return;
-    body_active_ = std::move(active);
-    solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
+    bool changed = body_active_.size() != model_.body_forces.size();
+    body_active_.resize(model_.body_forces.size(), 0);
+    for (std::size_t k = 0; k < body_active_.size(); ++k) {
+      const char on = model_.body_forces[k].active(t);
+      changed |= on != body_active_[k];
+      body_active_[k] = on;
+    }
+    if (changed) solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
   }
 
   // One step, observed on history, output and steady-check steps and at the end.

@@ -2,14 +2,7 @@
 # The command-line contract: exit codes 0/1/2, messages that name the file and the key, no output
 # directory for bad input, outputs read back by independent readers.
 # Usage: INFLATE=path/to/inflate PYTHON=/usr/bin/python3 test_cli.sh WORKDIR
-set -u
-here="$(cd "$(dirname "$0")" && pwd)"
-work="$1"
-rm -rf "$work" && mkdir -p "$work"
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+source "$(dirname "$0")/harness.sh"
 
 # expect_bad NAME EDIT KEY: the edited scene exits 2, the message names file and key, no DIR.
 expect_bad() {

@@ -4,15 +4,8 @@
 # the estimate and --allow-large; valid scenes that were wrongly declared failed now finish.
 # Each case takes well under a second (no guarded scene is ever run to its size).
 # Usage: INFLATE=path/to/inflate PYTHON=/usr/bin/python3 test_guards.sh WORKDIR
-set -u
-here="$(cd "$(dirname "$0")" && pwd)"
+source "$(dirname "$0")/harness.sh"
 scenes="$here/../../scenes"
-work="$1"
-rm -rf "$work" && mkdir -p "$work"
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
 edit() { "$PYTHON" "$here/make_bad_scene.py" "$1" "$work/$2.json" "$3"; }
 
 # refused SUBCOMMAND NAME KEY TEXT [ARGS...]: $work/NAME.json exits 2, the message names the file,
