@@ -51,6 +51,22 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 enable_testing()
 
+# ---- sanitizers and fuzzing (README "Fuzzing and sanitizers") ----
+# INFLATE_SANITIZERS (scripts/setup.sh turns it on): a second build of the same sources by clang
+# in build/sanitized (ExternalProject, built by `cmake --build build`), with AddressSanitizer,
+# UndefinedBehaviorSanitizer and libFuzzer's coverage: sanitized copies of the unit tests and of
+# `inflate`, and the libFuzzer targets of fuzz/. Its ctest entries (asan_*, fuzz_*) are
+# registered here, in the one build that ctest runs. The deal.II code (fem_reference) and the
+# verification cases are not recompiled: the sanitized build links this build's Release
+# libraries of them (uninstrumented), see cmake/sanitized_build.cmake.
+option(INFLATE_SANITIZERS "also build ASan+UBSan copies of the unit tests and inflate, and the libFuzzer targets (clang, build/sanitized)" OFF)
+# Internal: set only for the sanitized build, to the outer build whose libraries it links.
+set(INFLATE_OUTER_BUILD "" CACHE PATH "internal: the build whose fem_reference and verification libraries the sanitized build links")
+if(INFLATE_OUTER_BUILD)
+  include(cmake/sanitized_build.cmake)
+  return()
+endif()
+
 add_subdirectory(geometry)
 add_subdirectory(gas)
 add_subdirectory(contact)
@@ -61,3 +77,6 @@ add_subdirectory(apps)
 add_subdirectory(verification)
 add_subdirectory(tests)
 add_subdirectory(bench)
+if(INFLATE_SANITIZERS)
+  include(cmake/sanitizers.cmake)
+endif()

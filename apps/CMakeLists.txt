@@ -8,6 +8,10 @@ target_link_libraries(inflate PRIVATE inflate_driver verification CLI11::CLI11)
 target_compile_definitions(inflate_driver PRIVATE INFLATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   INFLATE_PYTHON="${INFLATE_PYTHON}")
 
+if(INFLATE_OUTER_BUILD)
+  return()  # the sanitized build (cmake/sanitized_build.cmake): inflate only
+endif()
+
 # The distributed FE run, the worker that runs under mpirun (issue #6 item 4; case fem_mpi).
 add_executable(inflate_fem_mpi fem_mpi_main.cpp)
 target_link_libraries(inflate_fem_mpi PRIVATE inflate_driver verification CLI11::CLI11)

@@ -94,6 +94,42 @@ void check_mesh_size(const MeshSpec& spec, const std::string& file, const WorkLi
                                     "; use a larger edge_length, or pass --allow-large to try anyway");
 }
 
+ContactEstimate estimate_contact(const std::vector<geometry::Vec3>& x, const std::vector<std::array<int, 3>>& triangles,
+                                 double reach) {
+  ContactEstimate e;
+  const std::size_t n = x.size();
+  if (n == 0 || triangles.empty()) return e;
+  const std::size_t samples = std::min<std::size_t>(64, n);
+  double count = 0;
+  for (std::size_t k = 0; k < samples; ++k) {
+    const geometry::Vec3& p = x[k * n / samples];
+    for (const auto& t : triangles) {
+      bool inside = true;
+      for (int d = 0; d < 3 && inside; ++d) {
+        const double a = x[t[0]][d], b = x[t[1]][d], c = x[t[2]][d];
+        inside = p[d] >= std::min({a, b, c}) - reach && p[d] <= std::max({a, b, c}) + reach;
+      }
+      count += inside ? 1 : 0;
+    }
+  }
+  e.pairs_per_node = count / static_cast<double>(samples);
+  e.pairs = e.pairs_per_node * static_cast<double>(n);
+  e.memory = 256.0 * e.pairs;
+  return e;
+}
+
+void check_contact_candidates(const ContactEstimate& e, double thickness, double skin, const std::string& file,
+                              const std::string& key, const WorkLimits& limits) {
+  const double memory = WorkLimits::memory_bytes();
+  if (limits.allow_large || e.memory <= memory) return;
+  throw SceneError(file, key,
+                   "contact.thickness " + g3(thickness) + " m + contact.skin " + g3(skin) + " m makes ~" + g3(e.pairs_per_node) +
+                       " candidate triangles per node, ~" + g3(e.pairs) + " candidate pairs, ~" + gigabytes(e.memory) +
+                       " of memory: more than this machine's " + gigabytes(memory) +
+                       "; use a smaller value (the skin's default is max(0.5 thickness, mean edge length / 4)), or pass "
+                       "--allow-large to try anyway");
+}
+
 double step_count(double end, double dt) { return std::max(0.0, std::ceil(end / dt - 1e-9)); }
 
 void check_steps(double steps, const std::string& file, const std::string& key, const std::string& how,

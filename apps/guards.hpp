@@ -12,8 +12,11 @@
 // Messages name the key, the estimate and the flag that lifts the limit.
 
 #include "apps/scene.hpp"
+#include "geometry/mesh.hpp"
 
+#include <array>
 #include <string>
+#include <vector>
 
 namespace inflate_app {
 
@@ -40,6 +43,25 @@ MeshEstimate estimate_mesh(const MeshSpec& spec);
 
 // Throws SceneError(file, "mesh.edge_length" or "mesh", ...) for a mesh above the limits.
 void check_mesh_size(const MeshSpec& spec, const std::string& file, const WorkLimits& limits);
+
+// The contact candidate pairs of a mesh at positions x (#nodes) for a broad-phase reach
+// `reach` = contact.thickness + contact.skin [m], estimated before any list is built: for up to 64
+// nodes spread over the numbering, the triangles whose box grown by `reach` holds the node
+// (exact for those nodes, O(64 x #triangles)), times #nodes / samples. memory: ~256 bytes per
+// (node, triangle) pair, the point-triangle and the ~4.5x as many edge-edge candidates with the
+// broad phase's scratch.
+struct ContactEstimate {
+  double pairs_per_node = 0;  // triangles within reach of a node, mean over the samples
+  double pairs = 0;           // #nodes x pairs_per_node
+  double memory = 0;          // [bytes]
+};
+ContactEstimate estimate_contact(const std::vector<geometry::Vec3>& x, const std::vector<std::array<int, 3>>& triangles,
+                                 double reach);
+// Throws SceneError(file, key, ...) if the estimate needs more memory than the machine has
+// (lifted by --allow-large). key: "contact.skin" or "contact.thickness", whichever the scene set
+// larger; the message names both values, the estimate and the flag.
+void check_contact_candidates(const ContactEstimate& e, double thickness, double skin, const std::string& file,
+                              const std::string& key, const WorkLimits& limits);
 
 // ceil(end / dt) in double (1e-9 of a step absorbs the round-off of end = k dt): the number of
 // steps after the first of a run of duration end [s] at step dt [s].

@@ -142,8 +142,10 @@ std::vector<geometry::Vec3> build_folded(const geometry::Mesh& mesh, const MeshS
   f.fail("pattern", "\"" + pattern + "\" is not a fold pattern (zfold, curve, torus, reflector)");
 }
 
-MeshScene load_mesh_scene(const std::string& path) {
-  json root = parse_scene_json(read_scene_file(path), path);
+MeshScene load_mesh_scene(const std::string& path) { return parse_mesh_scene(read_scene_file(path), path); }
+
+MeshScene parse_mesh_scene(const std::string& text, const std::string& path) {
+  json root = parse_scene_json(text, path);
   MeshScene sc;
   sc.file = path;
   Section top(root, "", sc.file);

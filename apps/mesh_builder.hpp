@@ -31,6 +31,9 @@ struct MeshScene {
 // Reads name, mesh and fold; the sections a run needs (material, time, ...) may be present and
 // are not read here; any other key is an error.
 MeshScene load_mesh_scene(const std::string& path);
+// The same from the scene's text; `path` names the file in messages and is the folder a
+// mesh.file is relative to.
+MeshScene parse_mesh_scene(const std::string& text, const std::string& path);
 
 // Element groups that partition the triangles (the finest first): what .msh physical surfaces
 // and FE material ids are made of.

@@ -299,6 +299,11 @@ contact::ContactParams contact_parameters(const Model& model, const std::vector<
   // pace: 0.5 h* rebuilt every few steps on the Z-folded tube (82 % of the run time in the broad
   // phase); l_mean / 4 (1.5 mm there) ran 3.9x faster with ~6 candidates per node.
   if (cp.skin < 0) cp.skin = std::max(0.5 * cp.thickness, 0.25 * geometry::mean_edge_length(model.mesh));
+  // A skin or thickness of the mesh's size makes nearly every pair a candidate (memory ~ n^2):
+  // refused before any list is built (apps/guards.hpp).
+  check_contact_candidates(estimate_contact(model.initial_positions, model.mesh.triangles, cp.thickness + cp.skin),
+                           cp.thickness, cp.skin, sc.file, sc.contact.skin > cp.thickness ? "contact.skin" : "contact.thickness",
+                           model.limits);
   // The penalty of papers/physics.md §2, E t A / l^2, of the stiffest part.
   double et_max = 0;
   int stiffest = 0;

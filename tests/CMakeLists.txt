@@ -20,8 +20,11 @@ inflate_unit_test(gas gas)
 inflate_unit_test(contact contact geometry mechanics)
 inflate_unit_test(mechanics mechanics geometry)
 inflate_unit_test(springmass springmass geometry)
-inflate_unit_test(fem_reference fem_reference springmass geometry)
 inflate_unit_test(apps inflate_driver)
+if(INFLATE_OUTER_BUILD)
+  return()  # the sanitized build (cmake/sanitized_build.cmake): the unit tests above, without deal.II
+endif()
+inflate_unit_test(fem_reference fem_reference springmass geometry)
 
 if(TARGET inflate)
 # Command-line contract (exit codes, messages, outputs read back by independent readers).
@@ -34,6 +37,11 @@ add_test(NAME cli_guards
   COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate> PYTHON=${INFLATE_PYTHON}
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_guards.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_guards_work)
 set_tests_properties(cli_guards PROPERTIES LABELS unit)
+# The fuzzers' findings (fuzz/regressions.txt): each input exits 2 with FILE: KEY: problem.
+add_test(NAME cli_fuzz_regressions
+  COMMAND ${CMAKE_COMMAND} -E env INFLATE=$<TARGET_FILE:inflate>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fuzz_regressions.sh ${CMAKE_CURRENT_BINARY_DIR}/cli_fuzz_regressions_work)
+set_tests_properties(cli_fuzz_regressions PROPERTIES LABELS unit)
 # Byte-for-byte repeatability of a gas-coupled run with self-contact (issue #16 item 6).
 add_test(NAME cli_repeatable
   COMMAND ${INFLATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_repeatable.py $<TARGET_FILE:inflate>

@@ -105,4 +105,38 @@ BOOST_AUTO_TEST_CASE(output_folder_is_checked_before_work) {
   BOOST_TEST(!std::filesystem::exists("inflate_unit_test_not_created"));
 }
 
+// A skin or thickness of the mesh's size makes every (node, triangle) pair a candidate: the
+// estimate counts them from the geometry, and above the machine's memory the scene is refused
+// naming the key, the estimate and --allow-large (issue #16, helper leftovers).
+BOOST_AUTO_TEST_CASE(contact_candidates_are_estimated_before_any_list) {
+  MeshSpec disc;
+  disc.shape = "disc";
+  disc.radius = 0.1;
+  disc.edge_length = 0.01;
+  const geometry::Mesh mesh = build_mesh(disc);
+  const double n = mesh.num_nodes(), t = mesh.num_triangles();
+  const ContactEstimate near = estimate_contact(mesh.positions, mesh.triangles, 1e-4);
+  BOOST_TEST(near.pairs_per_node >= 1);   // the node's own triangles
+  BOOST_TEST(near.pairs_per_node <= 12);  // and few more
+  const ContactEstimate all = estimate_contact(mesh.positions, mesh.triangles, 1.0);
+  BOOST_TEST(all.pairs_per_node == t);
+  BOOST_TEST(all.pairs == n * t);
+  BOOST_TEST(all.memory == 256 * n * t);
+  ContactEstimate huge = all;
+  huge.memory = 1e30;
+  std::string msg;
+  try {
+    check_contact_candidates(huge, 0.002, 50, "s.json", "contact.skin", WorkLimits{});
+  } catch (const SceneError& e) {
+    msg = e.what();
+  }
+  BOOST_TEST(msg.find("s.json: contact.skin: contact.thickness 0.002 m + contact.skin 50 m makes ~") == 0);
+  BOOST_TEST(msg.find("candidate pairs") != std::string::npos);
+  BOOST_TEST(msg.find("--allow-large") != std::string::npos);
+  WorkLimits lifted;
+  lifted.allow_large = true;
+  BOOST_CHECK_NO_THROW(check_contact_candidates(huge, 0.002, 50, "s.json", "contact.skin", lifted));
+  BOOST_CHECK_NO_THROW(check_contact_candidates(near, 0.002, 0, "s.json", "contact.thickness", WorkLimits{}));
+}
+
 BOOST_AUTO_TEST_SUITE_END()

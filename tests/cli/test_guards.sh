@@ -61,6 +61,12 @@ edit "$base" tiny_dt 's["time"].update({"end": 1e6, "dt": 1e-9})'
 refused run tiny_dt "time.end" "needs 1e+15 steps"
 edit "$base" cell_factor 's["contact"] = {"thickness": 2e-4, "cell_factor": 1e-9}'
 refused run cell_factor "contact.cell_factor" "[0.1, 10]"
+# a contact skin or thickness of the mesh's size: every (node, triangle) pair a candidate
+edit "$base" contact_skin 's["mesh"]["edge_length"] = 0.0015; s["contact"] = {"thickness": 2e-4, "skin": 1e3}'
+refused run contact_skin "contact.skin" "candidate pairs"
+refused run contact_skin "contact.skin" "--allow-large"
+edit "$base" contact_thickness 's["mesh"]["edge_length"] = 0.0015; s["contact"] = {"thickness": 10}'
+refused run contact_thickness "contact.thickness" "candidate pairs"
 edit "$gas" gas_rows 's["output"]["interval"] = 1e-300'
 refused gas gas_rows "output.interval" "output rows"
 edit "$gas" gas_fixed 's["integrator"].update({"name": "rk4", "fixed_step": 1e-12})'

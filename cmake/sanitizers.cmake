@@ -1,0 +1,49 @@
+# INFLATE_SANITIZERS (included by CMakeLists.txt): the sanitized build of the same sources by
+# clang in build/sanitized (cmake/sanitized_build.cmake) and its ctest entries in this build:
+#   asan_unit_<folder>  the unit tests of geometry, gas, contact, mechanics, springmass, apps
+#   asan_cli_guards     tests/cli/test_guards.sh with the sanitized inflate (bad input, short runs)
+#   asan_cli_fuzz_regressions  the fuzzers' findings (fuzz/regressions.txt) with the sanitized inflate
+#   fuzz_<target>       scripts/fuzz.sh <target> 30: the seed corpus replayed, then 30 s of fuzzing
+# Every sanitizer report is fatal (halt_on_error), so a report fails its test.
+find_program(INFLATE_CLANGXX NAMES clang++-14 clang++)
+find_program(INFLATE_CLANG NAMES clang-14 clang)
+if(NOT INFLATE_CLANGXX OR NOT INFLATE_CLANG)
+  message(FATAL_ERROR "INFLATE_SANITIZERS needs clang (Debian: clang-14 libclang-rt-14-dev; scripts/setup.sh installs them)")
+endif()
+include(ExternalProject)
+set(INFLATE_SANITIZED_DIR ${CMAKE_BINARY_DIR}/sanitized)
+ExternalProject_Add(inflate_sanitized
+  SOURCE_DIR ${PROJECT_SOURCE_DIR}
+  BINARY_DIR ${INFLATE_SANITIZED_DIR}
+  PREFIX ${CMAKE_BINARY_DIR}/sanitized_stamps
+  CMAKE_ARGS -DCMAKE_C_COMPILER=${INFLATE_CLANG} -DCMAKE_CXX_COMPILER=${INFLATE_CLANGXX}
+             -DCMAKE_BUILD_TYPE=RelWithDebInfo
+             "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only"
+             "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only"
+             -DINFLATE_OUTER_BUILD=${CMAKE_BINARY_DIR}
+  BUILD_ALWAYS ON
+  INSTALL_COMMAND ""
+  DEPENDS fem_reference verification)
+
+set(asan_env
+  "ASAN_OPTIONS=halt_on_error=1:abort_on_error=0:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+  "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+foreach(folder geometry gas contact mechanics springmass apps)
+  add_test(NAME asan_unit_${folder}
+           COMMAND ${INFLATE_SANITIZED_DIR}/tests/unit_${folder} --log_level=test_suite --report_level=short)
+  set_tests_properties(asan_unit_${folder} PROPERTIES LABELS "unit;sanitized" ENVIRONMENT "${asan_env}")
+endforeach()
+add_test(NAME asan_cli_guards
+  COMMAND ${CMAKE_COMMAND} -E env INFLATE=${INFLATE_SANITIZED_DIR}/apps/inflate PYTHON=${INFLATE_PYTHON}
+          bash ${PROJECT_SOURCE_DIR}/tests/cli/test_guards.sh ${CMAKE_BINARY_DIR}/tests/asan_cli_guards_work)
+set_tests_properties(asan_cli_guards PROPERTIES LABELS "unit;sanitized" ENVIRONMENT "${asan_env}")
+add_test(NAME asan_cli_fuzz_regressions
+  COMMAND ${CMAKE_COMMAND} -E env INFLATE=${INFLATE_SANITIZED_DIR}/apps/inflate
+          bash ${PROJECT_SOURCE_DIR}/tests/cli/test_fuzz_regressions.sh ${CMAKE_BINARY_DIR}/tests/asan_cli_fuzz_regressions_work)
+set_tests_properties(asan_cli_fuzz_regressions PROPERTIES LABELS "unit;sanitized" ENVIRONMENT "${asan_env}")
+
+foreach(target scene gas_scene msh)
+  add_test(NAME fuzz_${target}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${target} 30 ${CMAKE_BINARY_DIR})
+  set_tests_properties(fuzz_${target} PROPERTIES LABELS "fuzz;sanitized" TIMEOUT 300)
+endforeach()
