@@ -9,6 +9,7 @@
 #include "geometry/vtu_writer.hpp"
 
 #include <algorithm>
+#include <new>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -21,11 +22,51 @@ namespace inflate_app {
 
 namespace fs = std::filesystem;
 
+std::string mesh_file_defect(const geometry::Mesh& mesh) {
+  if (mesh.triangles.empty()) return "holds no triangles (3-node triangles on physical or elementary surfaces)";
+  for (int i = 0; i < mesh.num_nodes(); ++i)
+    if (!mesh.positions[i].allFinite()) return "node " + std::to_string(i) + " has a non-finite coordinate";
+  std::vector<char> used(mesh.positions.size(), 0);
+  for (int t = 0; t < mesh.num_triangles(); ++t) {
+    const auto& v = mesh.triangles[t];
+    for (int k : v) used[k] = 1;
+    const geometry::Vec3 a = mesh.positions[v[1]] - mesh.positions[v[0]], b = mesh.positions[v[2]] - mesh.positions[v[0]];
+    const double longest = std::max({a.squaredNorm(), b.squaredNorm(), (b - a).squaredNorm()});
+    // the spring-mass and FE elements need an area well above round-off (springmass/membrane.cpp)
+    if (!(0.5 * a.cross(b).norm() > 1e-12 * longest) || !std::isfinite(longest))
+      return "triangle " + std::to_string(t) + " (nodes " + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " +
+             std::to_string(v[2]) + ") is degenerate: no area";
+  }
+  for (int i = 0; i < mesh.num_nodes(); ++i)
+    if (!used[i]) return "node " + std::to_string(i) + " belongs to no triangle (it would have no mass)";
+  return "";
+}
+
+namespace {
+
+// mesh.shape "file": gmsh's reader, then what the solvers need of a mesh. Whatever the reader
+// throws for this file (gmsh's text, std::bad_alloc for sizes it cannot hold) is bad input.
+geometry::Mesh read_mesh_file(const MeshSpec& s, const std::string& file) {
+  geometry::Mesh mesh;
+  try {
+    mesh = geometry::read_msh(s.file);
+  } catch (const std::bad_alloc&) {
+    throw SceneError(file, "mesh.file", "\"" + s.file + "\": gmsh ran out of memory reading it (sizes in the file beyond this machine)");
+  } catch (const std::exception& e) {
+    throw SceneError(file, "mesh.file", "\"" + s.file + "\": not a readable triangle mesh: " + e.what());
+  }
+  const std::string defect = mesh_file_defect(mesh);
+  if (!defect.empty()) throw SceneError(file, "mesh.file", "\"" + s.file + "\": " + defect);
+  return mesh;
+}
+
+}  // namespace
+
 geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file, const WorkLimits& limits) {
   check_mesh_size(s, file, limits);
   const bool paper = s.preset == "paper";
+  if (s.shape == "file") return read_mesh_file(s, file);
   try {
-    if (s.shape == "file") return geometry::read_msh(s.file);
     if (s.shape == "disc") return geometry::make_disc(s.radius, s.edge_length);
     if (s.shape == "capped_cylinder") return geometry::make_capped_cylinder(s.radius, s.length, s.edge_length, s.structured);
     if (s.shape == "sphere") return geometry::make_sphere(s.radius, s.edge_length);

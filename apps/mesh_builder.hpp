@@ -18,6 +18,11 @@ namespace inflate_app {
 // meshing cannot be stopped once it runs out of memory.
 geometry::Mesh build_mesh(const MeshSpec& spec, const std::string& file = "", const WorkLimits& limits = {});
 
+// What makes a mesh read from a file (mesh.shape "file") unusable by the solvers: no triangles, a
+// non-finite coordinate, a triangle without area, a node of no triangle; "" if none. build_mesh
+// raises it as SceneError(file, "mesh.file", ...).
+std::string mesh_file_defect(const geometry::Mesh& mesh);
+
 // The folded (initial) positions, #nodes; the reference positions if `fold` is null.
 // Throws SceneError naming "fold.<key>" for impossible folds.
 std::vector<geometry::Vec3> build_folded(const geometry::Mesh& reference, const MeshSpec& spec,

@@ -26,7 +26,8 @@ ExternalProject_Add(inflate_sanitized
   DEPENDS fem_reference verification)
 
 set(asan_env
-  "ASAN_OPTIONS=halt_on_error=1:abort_on_error=0:detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+  "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp:print_suppressions=0"
   "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
 foreach(folder geometry gas contact mechanics springmass apps)
   add_test(NAME asan_unit_${folder}

@@ -28,9 +28,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto adapter = inflate_app::make_adapter(model, "springmass");
     // RunLoop::set_up_forces (apps/run_loop.cpp), in its order
     const std::vector<double>& masses = adapter->node_masses();
-    if (scene.has_gas) inflate_app::GasCoupling gas(scene.gas, scene.integrator);
+    const inflate_app::Scene& sc = model.scene;  // the gas volumes filled in from the mesh
+    if (sc.has_gas) inflate_app::GasCoupling gas(sc.gas, sc.integrator);
     inflate_app::build_hinges(model, adapter->positions(), masses);
-    if (scene.has_contact) {
+    if (sc.has_contact) {
       contact::ContactModel contact(model.mesh, inflate_app::contact_parameters(model, masses, adapter->dt()));
       contact.set_masses(inflate_app::contact_masses(model, masses));
       std::vector<double> f(3 * static_cast<std::size_t>(model.mesh.num_nodes()), 0.0);

@@ -5,10 +5,12 @@
 #include <gmsh.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstddef>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -143,10 +145,131 @@ void write_msh(const Mesh& mesh, const std::string& path,
   if (!check) throw std::runtime_error(context + ": the file was not created");
 }
 
+namespace {
+
+// The tokens of an ASCII .msh in the order fscanf reads them (whitespace-separated).
+class Tokens {
+ public:
+  explicit Tokens(const std::string& text) : in_(text) {}
+  bool next(std::string& t) { return static_cast<bool>(in_ >> t); }
+  // The next token as a count: false if absent or not a whole number.
+  bool count(unsigned long long& n) {
+    std::string t;
+    if (!next(t) || t.empty() || t.size() > 20 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    n = std::stoull(t.size() == 20 && t > "18446744073709551615" ? "18446744073709551615" : t);
+    return true;
+  }
+  bool skip(unsigned long long n) {
+    std::string t;
+    for (unsigned long long i = 0; i < n; ++i)
+      if (!next(t)) return false;
+    return true;
+  }
+
+ private:
+  std::istringstream in_;
+};
+
+// Nodes of a gmsh element type (the types a surface mesh file holds); 0 = unknown.
+int nodes_of_type(unsigned long long type) {
+  switch (type) {
+    case 1: return 2;   // line
+    case 2: return 3;   // triangle
+    case 3: return 4;   // quadrangle
+    case 4: return 4;   // tetrahedron
+    case 5: return 8;   // hexahedron
+    case 6: return 6;   // prism
+    case 7: return 5;   // pyramid
+    case 8: return 3;   // 3-node line
+    case 9: return 6;   // 6-node triangle
+    case 15: return 1;  // point
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+void check_msh_sizes(const std::string& text) {
+  const unsigned long long bytes = text.size();
+  Tokens in(text);
+  auto fits = [&](unsigned long long n, const char* what) {
+    if (n > bytes)
+      throw std::runtime_error("declares " + std::to_string(n) + " " + what + " in a file of " + std::to_string(bytes) + " bytes");
+  };
+  std::string t;
+  double version = 0;
+  while (in.next(t)) {
+    if (t == "$MeshFormat") {
+      std::string v, type;
+      if (!in.next(v) || !in.next(type)) return;
+      version = std::atof(v.c_str());
+      if (type != "0") return;                     // binary: gmsh alone
+      if (version >= 4 && version < 4.1) return;  // 4.0 lays out entities otherwise: gmsh alone
+    } else if (t == "$PhysicalNames") {
+      unsigned long long n;
+      if (!in.count(n)) return;
+      fits(n, "physical names");
+    } else if (t == "$Entities" && version >= 4) {
+      unsigned long long counts[4];
+      for (auto& n : counts) {
+        if (!in.count(n)) return;
+        fits(n, "entities");
+      }
+      // points: tag x y z numPhysicalTags tags...; curves, surfaces, volumes: tag 6 box values
+      // numPhysicalTags tags... numBounding tags...
+      for (int dim = 0; dim < 4; ++dim)
+        for (unsigned long long e = 0; e < counts[dim]; ++e) {
+          if (!in.skip(dim == 0 ? 4 : 7)) return;
+          unsigned long long tags;
+          if (!in.count(tags)) return;
+          fits(tags, "physical tags of an entity");
+          if (!in.skip(tags)) return;
+          if (dim > 0) {
+            unsigned long long bounding;
+            if (!in.count(bounding)) return;
+            fits(bounding, "bounding entities of an entity");
+            if (!in.skip(bounding)) return;
+          }
+        }
+    } else if (t == "$Nodes" || t == "$Elements") {
+      const bool nodes = t == "$Nodes";
+      const char* what = nodes ? "nodes" : "elements";
+      if (version < 4) {  // 2.2: N, then the lines (left to gmsh)
+        unsigned long long n;
+        if (!in.count(n)) return;
+        fits(n, what);
+        continue;
+      }
+      unsigned long long blocks, n, min_tag, max_tag;
+      if (!in.count(blocks) || !in.count(n) || !in.count(min_tag) || !in.count(max_tag)) return;
+      fits(blocks, nodes ? "node blocks" : "element blocks");
+      fits(n, what);
+      for (unsigned long long b = 0; b < blocks; ++b) {
+        unsigned long long dim, tag, kind, in_block;
+        if (!in.count(dim) || !in.count(tag) || !in.count(kind) || !in.count(in_block)) return;
+        fits(in_block, what);
+        if (nodes) {  // tags, then x y z (and u, v for parametric nodes on curves and surfaces)
+          if (dim > 3 || kind > 1 || !in.skip(in_block * (4 + (kind == 1 && dim < 3 ? dim : 0)))) return;
+        } else {
+          const int per = nodes_of_type(kind);
+          if (per == 0 || !in.skip(in_block * (1 + static_cast<unsigned long long>(per)))) return;
+        }
+      }
+    }
+  }
+}
+
 Mesh read_msh(const std::string& path) {
   {
-    std::ifstream probe(path);
+    std::ifstream probe(path, std::ios::binary);
     if (!probe) throw std::runtime_error("read_msh: cannot open " + path);
+    std::ostringstream text;
+    text << probe.rdbuf();
+    try {
+      check_msh_sizes(text.str());
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("read_msh: " + path + " " + e.what());
+    }
   }
   const std::string context = "gmsh could not read " + path;
   detail::GmshSession session("read_msh");

@@ -33,6 +33,16 @@ void write_msh(const Mesh& mesh, const std::string& path,
 // by element tag, physical surface groups become element groups, physical curve groups become
 // boundary curves (line elements ordered by tag) and node groups of the same name. Unnamed
 // physical groups are called "physical_<dim>_<tag>". Throws std::runtime_error naming the path.
+// Before gmsh sees the file, its declared sizes are checked against its length (check_msh_sizes):
+// gmsh reserves memory for the counts a header declares, so a few bytes could make it allocate
+// gigabytes or throw std::bad_alloc.
 Mesh read_msh(const std::string& path);
+
+// An ASCII .msh (2.2 or 4.x) read token by token in gmsh's order, its sections $PhysicalNames,
+// $Entities, $Nodes and $Elements walked: every count (entities, blocks, nodes, elements, tags
+// of an entity, names) must fit in the file's `bytes` (a count needs at least one byte per item).
+// Throws std::runtime_error("declares N nodes in a file of B bytes") otherwise. A binary file,
+// or a section this scan does not know how to walk, is left to gmsh from there on.
+void check_msh_sizes(const std::string& text);
 
 }  // namespace geometry

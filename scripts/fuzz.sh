@@ -26,7 +26,11 @@ mkdir -p "$work" "$artifacts"
 max_len=65536
 dict=(-dict="$here/fuzz/scene.dict")
 [ "$target" = msh ] && dict=(-dict="$here/fuzz/msh.dict")
-export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=0:allocator_may_return_null=0}"
+# No leak check per input: gmsh leaks a few bytes per session (tests/sanitizers/lsan.supp), and
+# libFuzzer would then scan the heap after every input (10x slower). The sanitized unit and CLI
+# tests check leaks.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=0}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 # The work folder first: libFuzzer writes new inputs into the first corpus folder only.
 exec "$fuzzer" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \

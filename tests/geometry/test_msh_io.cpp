@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -226,6 +227,39 @@ BOOST_AUTO_TEST_CASE(errors) {
   BOOST_CHECK_THROW(geometry::write_msh(geometry::make_structured_rectangle(1, 1, 1, 1),
                                         dir.file("no/such/dir/x.msh")),
                     std::runtime_error);
+}
+
+// Declared sizes beyond the file's length are refused before gmsh reserves memory for them
+// (fuzz_msh finding: "0 1 0 199998694", a node block of 2e8 nodes in 900 bytes, made gmsh
+// allocate 1.6 GB; fuzz/corpus/msh/regression_node_block_size.msh).
+BOOST_AUTO_TEST_CASE(declared_sizes_fit_the_file) {
+  geometry_test::TempDir dir("msh_sizes");
+  const Mesh m = geometry::make_disc(1.0, 0.3);
+  geometry::write_msh(m, dir.file("good.msh"));
+  std::ifstream good_file(dir.file("good.msh"));
+  std::stringstream good;
+  good << good_file.rdbuf();
+  BOOST_CHECK_NO_THROW(geometry::check_msh_sizes(good.str()));
+  auto message = [](const std::string& text) {
+    try {
+      geometry::check_msh_sizes(text);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string head = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  BOOST_TEST(message(head + "$Nodes\n1 12 1 12\n0 1 0 199998694\n1\n0 0 0\n$EndNodes\n").find("declares 199998694 nodes in a file of") == 0);
+  BOOST_TEST(message(head + "$Nodes\n1 99999999999 1 12\n").find("declares 99999999999 nodes") == 0);
+  BOOST_TEST(message(head + "$Elements\n1 1 1 1\n2 1 2 88888888\n").find("declares 88888888 elements") == 0);
+  BOOST_TEST(message(head + "$Entities\n0 0 77777777 0\n").find("declares 77777777 entities") == 0);
+  BOOST_TEST(message(head + "$PhysicalNames\n66666666\n").find("declares 66666666 physical names") == 0);
+  BOOST_TEST(message("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n55555555\n").find("declares 55555555 nodes") == 0);
+  // read_msh names the file
+  std::ofstream(dir.file("big.msh")) << head << "$Nodes\n1 12 1 12\n0 1 0 199998694\n";
+  BOOST_CHECK_EXCEPTION(geometry::read_msh(dir.file("big.msh")), std::runtime_error, [](const std::runtime_error& e) {
+    return std::string(e.what()).find("big.msh declares 199998694 nodes") != std::string::npos;
+  });
 }
 
 BOOST_AUTO_TEST_SUITE_END()
