@@ -8,6 +8,8 @@
 #include "geometry/shapes.hpp"
 #include "geometry/vtu_writer.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <new>
 #include <cmath>

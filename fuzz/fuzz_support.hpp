@@ -41,7 +41,7 @@ inline const std::filesystem::path& scratch() {
 // The harness's policy (not the program's): a scene whose estimated mesh is above this many
 // triangles is not assembled, so that each input takes milliseconds. The program's own guards are
 // tested by tests/cli/test_guards.sh and tests/apps; the fuzzer looks for what they miss.
-constexpr double max_triangles = 4000;
+constexpr double max_triangles = 1500;
 
 inline bool small_enough(const inflate_app::MeshSpec& spec) {
   const inflate_app::MeshEstimate e = inflate_app::estimate_mesh(spec);

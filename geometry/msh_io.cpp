@@ -5,7 +5,9 @@
 #include <gmsh.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <cstddef>
 #include <fstream>
 #include <map>
@@ -147,27 +149,66 @@ void write_msh(const Mesh& mesh, const std::string& path,
 
 namespace {
 
-// The tokens of an ASCII .msh in the order fscanf reads them (whitespace-separated).
-class Tokens {
+// A .msh read in gmsh's order: ASCII tokens (whitespace-separated, as fscanf reads them) or, in
+// a binary 4.1 file's sections, the raw values (counts size_t, ints 4 bytes, doubles 8 bytes).
+class Reader {
  public:
-  explicit Tokens(const std::string& text) : in_(text) {}
-  bool next(std::string& t) { return static_cast<bool>(in_ >> t); }
-  // The next token as a count: false if absent or not a whole number.
-  bool count(unsigned long long& n) {
-    std::string t;
-    if (!next(t) || t.empty() || t.size() > 20 || t.find_first_not_of("0123456789") != std::string::npos) return false;
-    n = std::stoull(t.size() == 20 && t > "18446744073709551615" ? "18446744073709551615" : t);
+  explicit Reader(const std::string& text) : s_(text) {}
+  void set_binary(bool b) { binary_ = b; }
+  bool binary() const { return binary_; }
+  // Moves past the end of the line (binary sections start on the line after their marker).
+  bool next_line() {
+    const std::size_t nl = s_.find('\n', pos_);
+    if (nl == std::string::npos) return false;
+    pos_ = nl + 1;
     return true;
   }
-  bool skip(unsigned long long n) {
+  bool token(std::string& t) {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    const std::size_t from = pos_;
+    while (pos_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+    t.assign(s_, from, pos_ - from);
+    return !t.empty();
+  }
+  // A count: size_t in binary; in ASCII a whole number (false if absent or not one).
+  bool count(unsigned long long& n) { return binary_ ? raw(n, 8) : whole(n); }
+  // An int field (dimension, tag, type, flag): 4 bytes in binary.
+  bool field(unsigned long long& n) {
+    if (!binary_) return whole(n);
+    unsigned long long v = 0;
+    if (!raw(v, 4)) return false;
+    n = v & 0xffffffffULL;
+    return true;
+  }
+  bool skip(unsigned long long items, std::size_t binary_size) {
+    if (binary_) {
+      if (items > (s_.size() - pos_) / binary_size) return false;
+      pos_ += static_cast<std::size_t>(items) * binary_size;
+      return true;
+    }
     std::string t;
-    for (unsigned long long i = 0; i < n; ++i)
-      if (!next(t)) return false;
+    for (unsigned long long i = 0; i < items; ++i)
+      if (!token(t)) return false;
     return true;
   }
 
  private:
-  std::istringstream in_;
+  bool whole(unsigned long long& n) {
+    std::string t;
+    if (!token(t) || t.size() > 19 || t.find_first_not_of("0123456789") != std::string::npos) return false;
+    n = std::stoull(t);
+    return true;
+  }
+  bool raw(unsigned long long& n, std::size_t size) {
+    if (s_.size() - pos_ < size) return false;
+    n = 0;
+    std::memcpy(&n, s_.data() + pos_, size);  // little-endian (x86-64, gmsh's files)
+    pos_ += size;
+    return true;
+  }
+  const std::string& s_;
+  std::size_t pos_ = 0;
+  bool binary_ = false;
 };
 
 // Nodes of a gmsh element type (the types a surface mesh file holds); 0 = unknown.
@@ -191,25 +232,35 @@ int nodes_of_type(unsigned long long type) {
 
 void check_msh_sizes(const std::string& text) {
   const unsigned long long bytes = text.size();
-  Tokens in(text);
+  Reader in(text);
   auto fits = [&](unsigned long long n, const char* what) {
     if (n > bytes)
       throw std::runtime_error("declares " + std::to_string(n) + " " + what + " in a file of " + std::to_string(bytes) + " bytes");
   };
+  constexpr std::size_t count_size = 8, int_size = 4, double_size = 8;
   std::string t;
   double version = 0;
-  while (in.next(t)) {
+  bool binary_file = false;
+  while (true) {
+    in.set_binary(false);
+    if (!in.token(t)) return;
+    if (t.empty() || t[0] != '$') continue;  // inside a section this scan does not walk
     if (t == "$MeshFormat") {
-      std::string v, type;
-      if (!in.next(v) || !in.next(type)) return;
+      std::string v, type, size;
+      if (!in.token(v) || !in.token(type) || !in.token(size)) return;
       version = std::atof(v.c_str());
-      if (type != "0") return;                     // binary: gmsh alone
-      if (version >= 4 && version < 4.1) return;  // 4.0 lays out entities otherwise: gmsh alone
-    } else if (t == "$PhysicalNames") {
+      binary_file = type == "1";
+      if (version >= 4 && version < 4.1) return;       // 4.0 lays out entities otherwise: gmsh alone
+      if (binary_file && version < 4) binary_file = false;  // 2.2 binary: its counts are ASCII lines
+      if (binary_file && size != "8") return;
+      if (binary_file && !(in.next_line() && in.skip(1, int_size))) return;  // the endianness probe
+    } else if (t == "$PhysicalNames") {  // ASCII in every format
       unsigned long long n;
       if (!in.count(n)) return;
       fits(n, "physical names");
     } else if (t == "$Entities" && version >= 4) {
+      if (binary_file && !in.next_line()) return;
+      in.set_binary(binary_file);
       unsigned long long counts[4];
       for (auto& n : counts) {
         if (!in.count(n)) return;
@@ -219,40 +270,43 @@ void check_msh_sizes(const std::string& text) {
       // numPhysicalTags tags... numBounding tags...
       for (int dim = 0; dim < 4; ++dim)
         for (unsigned long long e = 0; e < counts[dim]; ++e) {
-          if (!in.skip(dim == 0 ? 4 : 7)) return;
-          unsigned long long tags;
-          if (!in.count(tags)) return;
+          unsigned long long tag, tags;
+          if (!in.field(tag) || !in.skip(dim == 0 ? 3 : 6, double_size) || !in.count(tags)) return;
           fits(tags, "physical tags of an entity");
-          if (!in.skip(tags)) return;
+          if (!in.skip(tags, int_size)) return;
           if (dim > 0) {
             unsigned long long bounding;
             if (!in.count(bounding)) return;
             fits(bounding, "bounding entities of an entity");
-            if (!in.skip(bounding)) return;
+            if (!in.skip(bounding, int_size)) return;
           }
         }
     } else if (t == "$Nodes" || t == "$Elements") {
       const bool nodes = t == "$Nodes";
       const char* what = nodes ? "nodes" : "elements";
-      if (version < 4) {  // 2.2: N, then the lines (left to gmsh)
+      if (version < 4) {  // 2.2 (ASCII or binary): the count is an ASCII line, then the data (gmsh)
         unsigned long long n;
         if (!in.count(n)) return;
         fits(n, what);
         continue;
       }
+      if (binary_file && !in.next_line()) return;
+      in.set_binary(binary_file);
       unsigned long long blocks, n, min_tag, max_tag;
       if (!in.count(blocks) || !in.count(n) || !in.count(min_tag) || !in.count(max_tag)) return;
       fits(blocks, nodes ? "node blocks" : "element blocks");
       fits(n, what);
       for (unsigned long long b = 0; b < blocks; ++b) {
         unsigned long long dim, tag, kind, in_block;
-        if (!in.count(dim) || !in.count(tag) || !in.count(kind) || !in.count(in_block)) return;
+        if (!in.field(dim) || !in.field(tag) || !in.field(kind) || !in.count(in_block)) return;
         fits(in_block, what);
         if (nodes) {  // tags, then x y z (and u, v for parametric nodes on curves and surfaces)
-          if (dim > 3 || kind > 1 || !in.skip(in_block * (4 + (kind == 1 && dim < 3 ? dim : 0)))) return;
+          if (dim > 3 || kind > 1) return;
+          const unsigned long long coords = 3 + (kind == 1 && dim < 3 ? dim : 0);
+          if (!in.skip(in_block, count_size) || !in.skip(in_block * coords, double_size)) return;
         } else {
           const int per = nodes_of_type(kind);
-          if (per == 0 || !in.skip(in_block * (1 + static_cast<unsigned long long>(per)))) return;
+          if (per == 0 || !in.skip(in_block * (1 + static_cast<unsigned long long>(per)), count_size)) return;
         }
       }
     }

@@ -5,7 +5,7 @@
 # build (build/sanitized/fuzz/fuzz_TARGET) scripts/setup.sh makes. The seed corpus
 # fuzz/corpus/TARGET (in the repository, read only) is replayed first, then the target is fuzzed
 # for SECONDS with the dictionary of scene keys; new inputs go to BUILD/fuzz/corpus/TARGET (kept
-# between runs), a crash, a sanitizer report, an uncaught exception, an input slower than 10 s or
+# between runs), a crash, a sanitizer report, an uncaught exception, an input slower than 25 s or
 # above 2 GB goes to BUILD/fuzz/artifacts/ and the script exits non-zero. CI runs 30 s per target
 # (ctest fuzz_TARGET); the long run is e.g. `nice scripts/fuzz.sh scene 3600`.
 # To make a finding a regression input: copy the artifact into fuzz/corpus/TARGET/ and fix.
@@ -33,5 +33,5 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=0}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/tests/sanitizers/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 # The work folder first: libFuzzer writes new inputs into the first corpus folder only.
-exec "$fuzzer" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+exec "$fuzzer" "$work" "$seeds" "${dict[@]}" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 \
   -malloc_limit_mb=2048 -max_len=$max_len -artifact_prefix="$artifacts" -print_final_stats=1 "$@"

@@ -255,6 +255,18 @@ BOOST_AUTO_TEST_CASE(declared_sizes_fit_the_file) {
   BOOST_TEST(message(head + "$Entities\n0 0 77777777 0\n").find("declares 77777777 entities") == 0);
   BOOST_TEST(message(head + "$PhysicalNames\n66666666\n").find("declares 66666666 physical names") == 0);
   BOOST_TEST(message("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n55555555\n").find("declares 55555555 nodes") == 0);
+  // binary 4.1 (counts size_t, ints 4 bytes): gmsh's own binary file passes; the fuzzer's (an
+  // entity's count of physical tags 2^32 - 2, so that gmsh asked for 4 TB) does not
+  auto file_text = [](const std::string& name) {
+    std::ifstream f(std::string(INFLATE_SOURCE_DIR) + "/fuzz/corpus/msh/" + name, std::ios::binary);
+    std::stringstream t;
+    t << f.rdbuf();
+    return t.str();
+  };
+  const std::string binary = file_text("sq_v41_binary.msh");
+  BOOST_TEST(binary.size() > 1000);
+  BOOST_CHECK_NO_THROW(geometry::check_msh_sizes(binary));
+  BOOST_TEST(message(file_text("regression_binary_entity_size.msh")).find("declares ") == 0);
   // read_msh names the file
   std::ofstream(dir.file("big.msh")) << head << "$Nodes\n1 12 1 12\n0 1 0 199998694\n";
   BOOST_CHECK_EXCEPTION(geometry::read_msh(dir.file("big.msh")), std::runtime_error, [](const std::runtime_error& e) {
