@@ -154,7 +154,7 @@ class Section {
  private:
   const json& j_;
   std::string path_;
-  const std::string& file_;
+  std::string file_;  // a copy: a Section made from a temporary name must not dangle (ASan: stack-use-after-scope)
   std::set<std::string> seen_;
 };
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <cstddef>
@@ -170,33 +171,45 @@ class Reader {
     t.assign(s_, from, pos_ - from);
     return !t.empty();
   }
-  // A count: size_t in binary; in ASCII a whole number (false if absent or not one).
-  bool count(unsigned long long& n) { return binary_ ? raw(n, 8) : whole(n); }
+  // A count: size_t in binary; in ASCII the number fscanf("%lu") would read (a leading "-3"
+  // wraps to a huge count, as in gmsh).
+  bool count(unsigned long long& n) { return binary_ ? raw(n, 8) : ascii_unsigned(n); }
   // An int field (dimension, tag, type, flag): 4 bytes in binary.
   bool field(unsigned long long& n) {
-    if (!binary_) return whole(n);
+    if (!binary_) return ascii_unsigned(n);
     unsigned long long v = 0;
     if (!raw(v, 4)) return false;
     n = v & 0xffffffffULL;
     return true;
   }
+  // Skips `items` numbers (binary: of binary_size bytes each; ASCII: as fscanf reads them).
   bool skip(unsigned long long items, std::size_t binary_size) {
     if (binary_) {
       if (items > (s_.size() - pos_) / binary_size) return false;
       pos_ += static_cast<std::size_t>(items) * binary_size;
       return true;
     }
-    std::string t;
-    for (unsigned long long i = 0; i < items; ++i)
-      if (!token(t)) return false;
+    for (unsigned long long i = 0; i < items; ++i) {
+      if (pos_ >= s_.size()) return false;
+      const char* from = s_.c_str() + pos_;
+      char* end = nullptr;
+      std::strtod(from, &end);
+      if (end == from) return false;
+      pos_ += static_cast<std::size_t>(end - from);
+    }
     return true;
   }
 
  private:
-  bool whole(unsigned long long& n) {
-    std::string t;
-    if (!token(t) || t.size() > 19 || t.find_first_not_of("0123456789") != std::string::npos) return false;
-    n = std::stoull(t);
+  bool ascii_unsigned(unsigned long long& n) {
+    if (pos_ >= s_.size()) return false;
+    const char* from = s_.c_str() + pos_;
+    char* end = nullptr;
+    errno = 0;
+    n = std::strtoull(from, &end, 10);
+    if (end == from) return false;
+    if (errno == ERANGE) n = ~0ULL;
+    pos_ += static_cast<std::size_t>(end - from);
     return true;
   }
   bool raw(unsigned long long& n, std::size_t size) {
@@ -238,26 +251,14 @@ void check_msh_sizes(const std::string& text) {
       throw std::runtime_error("declares " + std::to_string(n) + " " + what + " in a file of " + std::to_string(bytes) + " bytes");
   };
   constexpr std::size_t count_size = 8, int_size = 4, double_size = 8;
-  std::string t;
   double version = 0;
   bool binary_file = false;
-  while (true) {
-    in.set_binary(false);
-    if (!in.token(t)) return;
-    if (t.empty() || t[0] != '$') continue;  // inside a section this scan does not walk
-    if (t == "$MeshFormat") {
-      std::string v, type, size;
-      if (!in.token(v) || !in.token(type) || !in.token(size)) return;
-      version = std::atof(v.c_str());
-      binary_file = type == "1";
-      if (version >= 4 && version < 4.1) return;       // 4.0 lays out entities otherwise: gmsh alone
-      if (binary_file && version < 4) binary_file = false;  // 2.2 binary: its counts are ASCII lines
-      if (binary_file && size != "8") return;
-      if (binary_file && !(in.next_line() && in.skip(1, int_size))) return;  // the endianness probe
-    } else if (t == "$PhysicalNames") {  // ASCII in every format
+  // One section after its marker. A return leaves it (where this walk and gmsh's reading might
+  // differ); the scan goes on at the next marker, so every section's own counts are checked.
+  auto walk = [&](const std::string& t) {
+    if (t == "$PhysicalNames") {  // ASCII in every format
       unsigned long long n;
-      if (!in.count(n)) return;
-      fits(n, "physical names");
+      if (in.count(n)) fits(n, "physical names");
     } else if (t == "$Entities" && version >= 4) {
       if (binary_file && !in.next_line()) return;
       in.set_binary(binary_file);
@@ -286,9 +287,8 @@ void check_msh_sizes(const std::string& text) {
       const char* what = nodes ? "nodes" : "elements";
       if (version < 4) {  // 2.2 (ASCII or binary): the count is an ASCII line, then the data (gmsh)
         unsigned long long n;
-        if (!in.count(n)) return;
-        fits(n, what);
-        continue;
+        if (in.count(n)) fits(n, what);
+        return;
       }
       if (binary_file && !in.next_line()) return;
       in.set_binary(binary_file);
@@ -309,6 +309,25 @@ void check_msh_sizes(const std::string& text) {
           if (per == 0 || !in.skip(in_block * (1 + static_cast<unsigned long long>(per)), count_size)) return;
         }
       }
+    }
+  };
+  std::string t;
+  while (true) {
+    in.set_binary(false);
+    if (!in.token(t)) return;
+    if (t.empty() || t[0] != '$') continue;  // inside a section this scan does not walk
+    if (t == "$MeshFormat") {
+      std::string v, type, size;
+      if (!in.token(v) || !in.token(type) || !in.token(size)) return;
+      version = std::atof(v.c_str());
+      binary_file = type == "1";
+      if (version >= 4 && version < 4.1) return;            // 4.0 lays out entities otherwise: gmsh alone
+      if (binary_file && version < 4) binary_file = false;  // 2.2 binary: its counts are ASCII lines
+      if (binary_file && size != "8") return;
+      in.set_binary(binary_file);
+      if (binary_file && !(in.next_line() && in.skip(1, int_size))) return;  // the endianness probe
+    } else {
+      walk(t);
     }
   }
 }

@@ -9,7 +9,7 @@
 source "$(dirname "$0")/harness.sh"
 root="$here/../.."
 n=0
-while read -r cmd file key; do
+while read -r cmd file key _; do
   case "$cmd" in ''|'#'*) continue ;; esac
   n=$((n + 1))
   name="r$n"

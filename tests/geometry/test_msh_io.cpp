@@ -267,6 +267,10 @@ BOOST_AUTO_TEST_CASE(declared_sizes_fit_the_file) {
   BOOST_TEST(binary.size() > 1000);
   BOOST_CHECK_NO_THROW(geometry::check_msh_sizes(binary));
   BOOST_TEST(message(file_text("regression_binary_entity_size.msh")).find("declares ") == 0);
+  // a section the scan cannot follow ("4-3" in an entity line) does not hide the next one's sizes
+  BOOST_TEST(message(head + "$Entities\n0 1 0 0\n3 0 1 0 1 1 0 0 2  4-3 \n$EndEntities\n$Nodes\n9 12 1 12\n0 1 0 199998694\n")
+                 .find("declares 199998694 nodes") == 0);
+  BOOST_TEST(message(file_text("regression_unparsed_entity_then_nodes.msh")).find("declares 199998694 nodes") == 0);
   // read_msh names the file
   std::ofstream(dir.file("big.msh")) << head << "$Nodes\n1 12 1 12\n0 1 0 199998694\n";
   BOOST_CHECK_EXCEPTION(geometry::read_msh(dir.file("big.msh")), std::runtime_error, [](const std::runtime_error& e) {
