@@ -252,7 +252,16 @@ void check_msh_sizes(const std::string& text) {
   };
   constexpr std::size_t count_size = 8, int_size = 4, double_size = 8;
   double version = 0;
-  bool binary_file = false;
+  bool binary_file = false, binary_file_22 = false;
+  // The node tags read in $Nodes (sorted once $Elements starts): gmsh looks an element's nodes up
+  // by tag unchecked, so an element naming a tag no node has crashes it (SIGSEGV).
+  std::vector<unsigned long long> node_tags;
+  bool nodes_complete = false;
+  auto check_element_node = [&](unsigned long long element, unsigned long long node) {
+    if (nodes_complete && !std::binary_search(node_tags.begin(), node_tags.end(), node))
+      throw std::runtime_error("element " + std::to_string(element) + " refers to node tag " + std::to_string(node) +
+                               ", which no node has");
+  };
   // One section after its marker. A return leaves it (where this walk and gmsh's reading might
   // differ); the scan goes on at the next marker, so every section's own counts are checked.
   auto walk = [&](const std::string& t) {
@@ -285,9 +294,32 @@ void check_msh_sizes(const std::string& text) {
     } else if (t == "$Nodes" || t == "$Elements") {
       const bool nodes = t == "$Nodes";
       const char* what = nodes ? "nodes" : "elements";
-      if (version < 4) {  // 2.2 (ASCII or binary): the count is an ASCII line, then the data (gmsh)
+      if (version < 4) {  // 2.2: the count is an ASCII line, then the data (binary 2.2: gmsh alone)
         unsigned long long n;
-        if (in.count(n)) fits(n, what);
+        if (!in.count(n)) return;
+        fits(n, what);
+        if (binary_file_22) return;
+        if (nodes) {  // tag x y z
+          for (unsigned long long k = 0; k < n; ++k) {
+            unsigned long long tag;
+            if (!in.count(tag)) return;
+            node_tags.push_back(tag);
+            if (!in.skip(3, double_size)) return;
+          }
+          std::sort(node_tags.begin(), node_tags.end());
+          nodes_complete = true;
+        } else {  // tag type ntags tags... nodes...
+          for (unsigned long long k = 0; k < n; ++k) {
+            unsigned long long element, type, tags, node;
+            if (!in.count(element) || !in.count(type) || !in.count(tags) || tags > bytes || !in.skip(tags, int_size)) return;
+            const int per = nodes_of_type(type);
+            if (per == 0) return;
+            for (int v = 0; v < per; ++v) {
+              if (!in.count(node)) return;
+              check_element_node(element, node);
+            }
+          }
+        }
         return;
       }
       if (binary_file && !in.next_line()) return;
@@ -302,11 +334,31 @@ void check_msh_sizes(const std::string& text) {
         fits(in_block, what);
         if (nodes) {  // tags, then x y z (and u, v for parametric nodes on curves and surfaces)
           if (dim > 3 || kind > 1) return;
+          for (unsigned long long k = 0; k < in_block; ++k) {
+            unsigned long long node;
+            if (!in.count(node)) return;
+            if (node < 1 || node > max_tag)
+              throw std::runtime_error("declares node tag " + std::to_string(node) + " outside its nodes' tags [1, " +
+                                       std::to_string(max_tag) + "]");
+            node_tags.push_back(node);
+          }
+          if (b + 1 == blocks) {
+            std::sort(node_tags.begin(), node_tags.end());
+            nodes_complete = true;
+          }
           const unsigned long long coords = 3 + (kind == 1 && dim < 3 ? dim : 0);
-          if (!in.skip(in_block, count_size) || !in.skip(in_block * coords, double_size)) return;
-        } else {
+          if (!in.skip(in_block * coords, double_size)) return;
+        } else {  // tag and nodes of each element: gmsh looks the nodes up by tag unchecked
           const int per = nodes_of_type(kind);
-          if (per == 0 || !in.skip(in_block * (1 + static_cast<unsigned long long>(per)), count_size)) return;
+          if (per == 0) return;
+          for (unsigned long long k = 0; k < in_block; ++k) {
+            unsigned long long element, node;
+            if (!in.count(element)) return;
+            for (int v = 0; v < per; ++v) {
+              if (!in.count(node)) return;
+              check_element_node(element, node);
+            }
+          }
         }
       }
     }
@@ -322,7 +374,8 @@ void check_msh_sizes(const std::string& text) {
       version = std::atof(v.c_str());
       binary_file = type == "1";
       if (version >= 4 && version < 4.1) return;            // 4.0 lays out entities otherwise: gmsh alone
-      if (binary_file && version < 4) binary_file = false;  // 2.2 binary: its counts are ASCII lines
+      binary_file_22 = binary_file && version < 4;
+      if (binary_file_22) binary_file = false;  // 2.2 binary: its counts are ASCII lines
       if (binary_file && size != "8") return;
       in.set_binary(binary_file);
       if (binary_file && !(in.next_line() && in.skip(1, int_size))) return;  // the endianness probe

@@ -271,6 +271,18 @@ BOOST_AUTO_TEST_CASE(declared_sizes_fit_the_file) {
   BOOST_TEST(message(head + "$Entities\n0 1 0 0\n3 0 1 0 1 1 0 0 2  4-3 \n$EndEntities\n$Nodes\n9 12 1 12\n0 1 0 199998694\n")
                  .find("declares 199998694 nodes") == 0);
   BOOST_TEST(message(file_text("regression_unparsed_entity_then_nodes.msh")).find("declares 199998694 nodes") == 0);
+  // node tags an element refers to lie within the nodes' tags (gmsh 4.8 looks them up unchecked:
+  // SIGSEGV in GModel::getMeshVertexByTag for a binary element with node tag 2^64 - 1)
+  const std::string nodes3 = "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n";
+  BOOST_CHECK_NO_THROW(geometry::check_msh_sizes(head + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n"));
+  BOOST_TEST(message(head + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 4000\n$EndElements\n") ==
+             "element 1 refers to node tag 4000, which no node has");
+  // 2.2: "0.64374+998402" is read as two numbers, as gmsh's fscanf does: the next node's tag is
+  // then 0 and element 1's node 3 no node's (gmsh: SIGSEGV in _associateEntityWithMeshVertices)
+  BOOST_TEST(message("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0.5+9 0\n3 0 1 0\n$EndNodes\n"
+                     "$Elements\n1\n1 2 2 1 1 1 2 3\n$EndElements\n") == "element 1 refers to node tag 3, which no node has");
+  BOOST_TEST(message(head + "$Nodes\n1 1 1 3\n2 1 0 1\n9\n0 0 0\n$EndNodes\n").find("declares node tag 9 outside") == 0);
+  BOOST_TEST(message(file_text("regression_binary_element_node_tag.msh")).find("refers to node tag ") != std::string::npos);
   // read_msh names the file
   std::ofstream(dir.file("big.msh")) << head << "$Nodes\n1 12 1 12\n0 1 0 199998694\n";
   BOOST_CHECK_EXCEPTION(geometry::read_msh(dir.file("big.msh")), std::runtime_error, [](const std::runtime_error& e) {
