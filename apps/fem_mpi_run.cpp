@@ -16,6 +16,9 @@ void check_fem_mpi_model(const Model& m) {
   if (!sc.body_forces.empty())
     throw SceneError(sc.file, sc.body_forces.front().name == "gravity" ? "gravity" : "body_forces",
                      "the distributed FE run has no body forces (use inflate run --solver fem)");
+  if (!sc.stages.empty()) throw SceneError(sc.file, "stages", "the distributed FE run has no staged protocol (use inflate run --solver fem)");
+  if (sc.kinetic_damping.on)
+    throw SceneError(sc.file, "damping.kinetic", "the distributed FE run has no kinetic damping (use inflate run --solver fem)");
   for (const LoadRegion& r : m.loads)
     if (!r.surface.lids.empty()) throw SceneError(sc.file, "mesh.closures", "the distributed FE run has no lids");
   for (const HingeSpec& h : sc.hinges)
@@ -53,8 +56,15 @@ class FemMpiAdapter final : public SolverAdapter {
   void set_velocity_filter(mechanics::CentralDifference::VelocityFilter) override {
     throw std::logic_error("the distributed FE run has no contact (refused by check_fem_mpi_model)");
   }
-  void set_body_force(std::vector<double> f) override {
+  void set_body_force(const std::vector<double>& f) override {
     if (!f.empty()) throw std::logic_error("the distributed FE run has no body forces (refused by check_fem_mpi_model)");
+  }
+  void fix_dof(int, int) override { throw std::logic_error("the distributed FE run has no stages (refused by check_fem_mpi_model)"); }
+  double kinetic_energy(const std::vector<int>&) const override {
+    throw std::logic_error("the distributed FE run has no kinetic damping (refused by check_fem_mpi_model)");
+  }
+  void restart_from_rest() override {
+    throw std::logic_error("the distributed FE run has no kinetic damping (refused by check_fem_mpi_model)");
   }
   // The observer sees the whole mesh: the owned values of every rank gathered (collective).
   void step(const Observer* observer) override {

@@ -165,6 +165,9 @@ inline void require_positive(Section& s, const std::string& key, double v) {
 inline void require_non_negative(Section& s, const std::string& key, double v) {
   if (!(v >= 0)) s.fail(key, "must be >= 0, got " + std::to_string(v));
 }
+inline void require_finite_non_negative(Section& s, const std::string& key, double v) {
+  if (!(v >= 0 && std::isfinite(v))) s.fail(key, "must be finite and >= 0, got " + std::to_string(v));
+}
 
 // [[t, value], ...] with increasing t.
 inline std::vector<std::pair<double, double>> read_table(Section& s, const std::string& key) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -150,17 +151,96 @@ std::vector<int> nodes_of_group(const Model& m, const std::string& group, const 
   return {set.begin(), set.end()};
 }
 
+// The union of the nodes of several groups (sorted); `all_if_empty`: every node when none is named.
+std::vector<int> nodes_of_groups(const Model& m, const std::vector<std::string>& groups, const std::string& key,
+                                 bool all_if_empty) {
+  std::set<int> nodes;
+  if (groups.empty() && all_if_empty)
+    for (int i = 0; i < m.mesh.num_nodes(); ++i) nodes.insert(i);
+  for (const std::string& g : groups) {
+    const std::vector<int> v = nodes_of_group(m, g, key);
+    nodes.insert(v.begin(), v.end());
+  }
+  return {nodes.begin(), nodes.end()};
+}
+
+// Scene::selections as node groups of the mesh, in the order given (a selection may use an
+// earlier one).
+void resolve_selections(Model& m) {
+  const Scene& sc = m.scene;
+  for (std::size_t i = 0; i < sc.selections.size(); ++i) {
+    const SelectionSpec& s = sc.selections[i];
+    const std::string key = "selections[" + std::to_string(i) + "]";
+    if (m.mesh.node_groups.count(s.name) || m.mesh.element_groups.count(s.name))
+      throw SceneError(sc.file, key + ".name", "\"" + s.name + "\" is already a group of the mesh");
+    std::vector<int> inside;
+    for (int node : nodes_of_groups(m, s.groups, key + ".groups", true)) {
+      const geometry::Vec3& q = m.mesh.positions[node];
+      bool in = true;
+      for (int c = 0; c < 3; ++c) in &= q[c] >= s.box_min[c] && q[c] <= s.box_max[c];
+      if (in) inside.push_back(node);
+    }
+    if (inside.empty()) throw SceneError(sc.file, key, "selects no node");
+    m.mesh.node_groups[s.name] = std::move(inside);
+  }
+}
+
+// (node, component) pairs of a list of held groups; `mark`: record the fully held nodes (held from
+// the start: the contact model treats them as of infinite mass).
+std::vector<std::array<int, 2>> held_dofs(Model& m, const std::vector<FixedSpec>& fixed, const std::string& key, bool mark) {
+  std::vector<std::array<int, 2>> dofs;
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    const FixedSpec& f = fixed[i];
+    for (int node : nodes_of_group(m, f.group, key + "[" + std::to_string(i) + "].group")) {
+      for (int c = 0; c < 3; ++c)
+        if (f.components[c]) dofs.push_back({node, c});
+      if (mark && f.components[0] && f.components[1] && f.components[2]) m.fully_held[node] = 1;
+    }
+  }
+  return dofs;
+}
+
+// Scene::stages: held dofs, the nodal forces (each stage's whole set: a stage that sets none keeps
+// the previous one's), the watched nodes; and the nodes damping.kinetic watches.
+void resolve_stages(Model& m) {
+  const Scene& sc = m.scene;
+  std::vector<std::pair<int, geometry::Vec3>> forces;
+  for (std::size_t k = 0; k < sc.stages.size(); ++k) {
+    const StageSpec& spec = sc.stages[k];
+    const std::string key = "stages[" + std::to_string(k) + "]";
+    Stage st;
+    st.name = spec.name;
+    st.fix = held_dofs(m, spec.fix, key + ".fix", false);
+    if (spec.sets_forces) {
+      std::map<int, geometry::Vec3> sum;
+      for (std::size_t j = 0; j < spec.forces.size(); ++j) {
+        const NodalForceSpec& nf = spec.forces[j];
+        const std::vector<int> nodes = nodes_of_groups(m, nf.groups, key + ".nodal_forces[" + std::to_string(j) + "].groups", false);
+        const geometry::Vec3 share = geometry::Vec3(nf.force[0], nf.force[1], nf.force[2]) / static_cast<double>(nodes.size());
+        for (int node : nodes) {
+          auto it = sum.emplace(node, geometry::Vec3::Zero()).first;
+          it->second += share;
+        }
+      }
+      forces.assign(sum.begin(), sum.end());
+    }
+    st.forces = forces;
+    st.ramp_time = spec.ramp_time;
+    st.duration = spec.duration;
+    st.until_steady = spec.until_steady;
+    st.stop_if_unsteady = spec.stop_if_unsteady;
+    st.hold = spec.hold;
+    if (spec.until_steady) st.watched = nodes_of_groups(m, spec.hold.groups, key + ".until_steady.groups", false);
+    m.stages.push_back(std::move(st));
+  }
+  if (sc.kinetic_damping.on)
+    m.kinetic_damping_nodes = nodes_of_groups(m, sc.kinetic_damping.groups, "damping.kinetic.groups", true);
+}
+
 void resolve_supports(Model& m) {
   const Scene& sc = m.scene;
   m.fully_held.assign(m.mesh.num_nodes(), 0);
-  for (std::size_t i = 0; i < sc.fixed.size(); ++i) {
-    const FixedSpec& f = sc.fixed[i];
-    for (int node : nodes_of_group(m, f.group, "boundary.fixed[" + std::to_string(i) + "].group")) {
-      for (int c = 0; c < 3; ++c)
-        if (f.components[c]) m.fixed_dofs.push_back({node, c});
-      if (f.components[0] && f.components[1] && f.components[2]) m.fully_held[node] = 1;
-    }
-  }
+  m.fixed_dofs = held_dofs(m, sc.fixed, "boundary.fixed", true);
   for (std::size_t i = 0; i < sc.point_masses.size(); ++i) {
     const PointMassSpec& pm = sc.point_masses[i];
     const std::vector<int> nodes = nodes_of_group(m, pm.group, "point_masses[" + std::to_string(i) + "].group");
@@ -175,14 +255,7 @@ void resolve_body_forces(Model& m) {
     f.acceleration = geometry::Vec3(b.acceleration[0], b.acceleration[1], b.acceleration[2]);
     f.start_time = b.start_time;
     f.end_time = b.end_time;
-    std::set<int> nodes;
-    if (b.groups.empty())
-      for (int i = 0; i < m.mesh.num_nodes(); ++i) nodes.insert(i);
-    for (const std::string& g : b.groups) {
-      const std::vector<int> v = nodes_of_group(m, g, b.name + ".groups");
-      nodes.insert(v.begin(), v.end());
-    }
-    f.nodes.assign(nodes.begin(), nodes.end());
+    f.nodes = nodes_of_groups(m, b.groups, b.name + ".groups", true);
     m.body_forces.push_back(std::move(f));
   }
 }
@@ -261,7 +334,9 @@ Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   m.mesh = build_mesh(scene.mesh, scene.file, limits);
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
   resolve_parts(m);
+  resolve_selections(m);
   resolve_supports(m);
+  resolve_stages(m);
   resolve_body_forces(m);
   check_hinges(m);
   resolve_loads(m);

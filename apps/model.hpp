@@ -37,6 +37,17 @@ struct BodyForce {
   bool active(double t) const { return t >= start_time && t < end_time; }
 };
 
+// One stage of a staged run, resolved to nodes (Scene::stages, StageSpec).
+struct Stage {
+  std::string name;
+  std::vector<std::array<int, 2>> fix;                 // (node, component) held from the stage's start
+  std::vector<std::pair<int, geometry::Vec3>> forces;  // (node, force [N]) after its ramp: the whole set
+  double ramp_time = 0, duration = 0;                  // [s]
+  bool until_steady = false, stop_if_unsteady = true;
+  HoldSpec hold;
+  std::vector<int> watched;                            // the nodes of hold.groups
+};
+
 struct Model {
   Scene scene;                                   // the scene as read; contact.skin/stiffness as given
   geometry::Mesh mesh;                           // reference (rest lengths, masses)
@@ -48,6 +59,8 @@ struct Model {
   std::vector<char> fully_held;                  // #nodes: 1 where all three dofs are held
   std::vector<std::pair<int, double>> point_masses;  // (node, mass [kg]): each group's mass split equally
   std::vector<BodyForce> body_forces;            // gravity and pushes
+  std::vector<Stage> stages;                     // a staged run (empty: one run to time.end)
+  std::vector<int> kinetic_damping_nodes;        // watched by damping.kinetic (all nodes if it names none)
   WorkLimits limits;                             // the guards it was assembled under (time_step checks the steps)
 
   // Prescribed loads (no gas) / gas-coupled loads (load k is compartment k).

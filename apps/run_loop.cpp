@@ -5,6 +5,7 @@
 #include "apps/hinges.hpp"
 #include "contact/contact_model.hpp"
 #include "geometry/dxf_writer.hpp"
+#include "mechanics/kinetic_damping.hpp"
 #include "mechanics/steady_state.hpp"
 #include "springmass/membrane.hpp"
 
@@ -111,7 +112,8 @@ class RunLoop {
     for (long s = 0; s <= n_steps_; ++s) {
       if (!apply_loads(s)) break;
       step(s);
-      if (status_ != "finished") break;
+      if (status_ != "finished" || stages_over_) break;
+      after_step();
       report_progress(s);
     }
     return finish();
@@ -160,6 +162,22 @@ class RunLoop {
     for (const auto& [name, nodes] : model_.mesh.node_groups)
       if (nodes.size() == 1) probes_.emplace_back(name, nodes.front());
     n_steps_ = static_cast<long>(step_count(sc_.time.end, dt));  // time_step refused counts a long cannot hold
+    if (sc_.kinetic_damping.on) kinetic_.emplace(sc_.kinetic_damping.falling_steps);
+    if (!model_.stages.empty()) {
+      // As long as the stages need at most: each stage after the first starts one step after
+      // the check that ended the last.
+      n_steps_ = 0;
+      for (const Stage& st : model_.stages) {
+        const StageSteps c = stage_steps(st, dt);
+        n_steps_ += c.ramp + c.hold + 1;
+      }
+      const std::size_t ndof = 3 * static_cast<std::size_t>(model_.mesh.num_nodes());
+      nodal_from_.assign(ndof, 0.0);
+      nodal_to_.assign(ndof, 0.0);
+      dead_load_.assign(ndof, 0.0);
+      summary_["stages"] = nlohmann::json::array();
+      enter_stage(0, false);
+    }
     output_every_ = steps_between(sc_.output.interval, dt, n_steps_);
     history_every_ = steps_between(sc_.output.history_interval, dt, n_steps_);
     energy_floor_ = model_.energy_floor();
@@ -236,6 +254,8 @@ class RunLoop {
 
   // The dead loads, handed to the solver again only when one switches on or off.
   // No allocation on the steps where nothing switches.
+  // With stages: plus the stage's nodal forces, f = f_from + min(1, k / n_ramp) (f_to - f_from) at
+  // the k-th step of the stage (k = 1, 2, ...), handed over at every step of a ramp.
   void apply_body_forces(double t) {
     bool changed = body_active_.size() != model_.body_forces.size();
     body_active_.resize(model_.body_forces.size(), 0);
@@ -244,13 +264,139 @@ class RunLoop {
       changed |= on != body_active_[k];
       body_active_[k] = on;
     }
-    if (changed) solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
+    if (model_.stages.empty()) {
+      if (changed) solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
+      return;
+    }
+    if (changed) body_base_ = body_force_at(model_, solver_.node_masses(), t);
+    const bool ramping = stage_steps_ < ramp_steps_;
+    if (!changed && !ramping && !stage_forces_changed_) return;
+    const double f = ramp_steps_ > 0 ? std::min(1.0, double(stage_steps_ + 1) / double(ramp_steps_)) : 1.0;
+    for (std::size_t i = 0; i < dead_load_.size(); ++i)
+      dead_load_[i] = (body_base_.empty() ? 0.0 : body_base_[i]) + nodal_from_[i] + f * (nodal_to_[i] - nodal_from_[i]);
+    solver_.set_body_force(dead_load_);
+    stage_forces_changed_ = false;
+  }
+
+  // Enters stage k (or ends the stages at k = #stages): its held dofs from now on, its forces
+  // ramped from the last stage's, its step counts. mid_step: entered in the observer of a step
+  // that still carries the last stage's loads, so the stage's first step is the next one.
+  void enter_stage(std::size_t k, bool mid_step) {
+    stage_ = k;
+    stage_steps_ = mid_step ? -1 : 0;
+    if (k >= model_.stages.size()) return;
+    const Stage& st = model_.stages[k];
+    const double dt = solver_.dt();
+    for (const auto& d : st.fix) solver_.fix_dof(d[0], d[1]);
+    nodal_from_ = nodal_to_;
+    std::fill(nodal_to_.begin(), nodal_to_.end(), 0.0);
+    for (const auto& [node, force] : st.forces)
+      for (int c = 0; c < 3; ++c) nodal_to_[3 * node + c] += force[c];
+    stage_forces_changed_ = true;
+    const StageSteps c = stage_steps(st, dt);
+    ramp_steps_ = c.ramp;
+    hold_steps_ = c.hold;
+    window_steps_ = c.window;
+    if (st.until_steady) {
+      watched_reference_ = geometry::Vec3::Zero();
+      for (int i : st.watched) watched_reference_ += model_.mesh.positions[i];
+      watched_reference_ /= static_cast<double>(st.watched.size());
+      watched_start_ = centroid(st.watched, solver_.positions());
+    }
+    stage_start_time_ = solver_.time() + (mid_step ? dt : 0.0);
+    stage_restarts0_ = kinetic_ ? kinetic_->restarts() : 0;
+  }
+
+  // A stage's step counts at step dt: the ramp, the hold (duration, or the longest until_steady
+  // hold in whole windows) and the window.
+  struct StageSteps {
+    long ramp = 0, hold = 0, window = 1;
+  };
+  static StageSteps stage_steps(const Stage& st, double dt) {
+    StageSteps c;
+    c.ramp = static_cast<long>(std::ceil(st.ramp_time / dt));
+    if (!st.until_steady) {
+      c.hold = static_cast<long>(std::ceil(st.duration / dt));
+      return c;
+    }
+    c.window = std::max(1L, static_cast<long>(std::ceil(st.hold.window / dt)));
+    c.hold = c.window * static_cast<long>(std::ceil(st.hold.max_time / (static_cast<double>(c.window) * dt)));
+    return c;
+  }
+
+  geometry::Vec3 centroid(const std::vector<int>& nodes, const double* x) const {
+    geometry::Vec3 c = geometry::Vec3::Zero();
+    for (int i : nodes) c += geometry::Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    return c / static_cast<double>(nodes.size());
+  }
+
+  // This step's state is a stage's check: its end, or a window boundary of an until_steady hold.
+  bool stage_check_due() const {
+    if (stage_ >= model_.stages.size()) return false;
+    if (!model_.stages[stage_].until_steady) return stage_steps_ == ramp_steps_ + hold_steps_;
+    // until_steady: hold_steps_ is the longest hold, a whole number of windows
+    return stage_steps_ >= ramp_steps_ && (stage_steps_ - ramp_steps_) % window_steps_ == 0;
+  }
+
+  // At a due check (in the observer, with the state at t_n): ends the stage if its time is up,
+  // it is steady or it ran away, reports it and enters the next (zero-length stages end at once).
+  // Returns true if a stage ended here.
+  bool check_stage(const mechanics::StepView& v) {
+    bool ended = false;
+    while (stage_check_due()) {
+      const Stage& st = model_.stages[stage_];
+      nlohmann::json report = {{"name", st.name}, {"start_time", stage_start_time_}, {"end_time", v.time},
+                               {"steps", stage_steps_}};
+      if (st.until_steady) {
+        const geometry::Vec3 c = centroid(st.watched, v.x);
+        // The scale of the change: the displacement from the reference, or over the stage
+        // where that is larger (a release back towards the reference).
+        const double moved = (c - watched_reference_).norm(), scale = std::max(moved, (c - watched_start_).norm());
+        const long held = stage_steps_ - ramp_steps_;
+        const bool first = held == 0;
+        const double change = (c - watched_previous_).norm();
+        watched_previous_ = c;
+        const double residual = solver_.relative_residual();
+        const bool runaway = moved > st.hold.max_displacement;
+        const bool steady = !first && !runaway && change <= st.hold.tolerance * scale &&
+                            (st.hold.residual <= 0 || residual <= st.hold.residual);
+        if (!steady && !runaway && held < hold_steps_) return ended;  // hold on
+        report["steady"] = steady;
+        report["hold_time"] = held * solver_.dt();
+        report["relative_residual"] = residual;
+        report["watched_displacement"] = moved;
+        report["watched_change_over_window"] = change;
+        if (runaway) report["runaway"] = true;
+        if (!steady && st.stop_if_unsteady) {
+          stages_over_ = true;
+          std::ostringstream m;
+          m << "stage \"" << st.name << "\" " << (runaway ? "ran away (watched displacement " : "did not settle in ")
+            << (runaway ? moved : held * solver_.dt()) << (runaway ? " m)" : " s") << ": the staged run ends there (stop_if_unsteady)";
+          message_ = m.str();
+        }
+      }
+      if (kinetic_) report["kinetic_damping_restarts"] = kinetic_->restarts() - stage_restarts0_;
+      summary_["stages"].push_back(report);
+      if (options_.on_stage_end) options_.on_stage_end(StageEnd{static_cast<int>(stage_), st, v, solver_, summary_["stages"].back()});
+      ended = true;
+      if (stages_over_) return ended;
+      enter_stage(stage_ + 1, true);
+      if (stage_ >= model_.stages.size()) stages_over_ = true;
+    }
+    return ended;
+  }
+
+  // After each step: the stage's step count, and kinetic damping (a restart from rest at a peak
+  // of the watched nodes' kinetic energy).
+  void after_step() {
+    ++stage_steps_;
+    if (kinetic_) kinetic_->after_step(solver_, model_.kinetic_damping_nodes);
   }
 
   // One step, observed on history, output and steady-check steps and at the end.
   void step(long s) {
     const bool observe = options_.on_step || s % history_every_ == 0 || s % output_every_ == 0 || s == n_steps_ ||
-                         (steady_ && s % mechanics::SteadyRule::interval == 0);
+                         (steady_ && s % mechanics::SteadyRule::interval == 0) || stage_check_due();
     solver_.step(observe ? &observer_ : nullptr);
     if (!observe && solver_.non_finite()) solver_.step(&observer_);  // catch a blow-up between samples
     // The closest approach of every step, not only of the observed ones (the forces of x_n).
@@ -264,7 +410,8 @@ class RunLoop {
   }
 
   void observe(const mechanics::StepView& v) {
-    const bool final_step = v.step == n_steps_;
+    const bool stage_ended = check_stage(v);
+    const bool final_step = v.step == n_steps_ || stages_over_;
     const mechanics::EnergyBook& eb = solver_.energy();
     residual_ = solver_.relative_residual();
     double umax = 0, vmax = 0;
@@ -283,7 +430,7 @@ class RunLoop {
     }
     const bool last = final_step || status_ != "finished";
     const bool finite = std::isfinite(eb.kinetic) && !solver_.non_finite();
-    if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last) && finite) {
+    if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last || stage_ended) && finite) {
       write_state(v);
       kept_.written = true;
     } else if ((sc_.output.vtu || sc_.output.dxf) && last && kept_.valid && !kept_.written) {
@@ -398,6 +545,11 @@ class RunLoop {
     s["contact_work"] = eb.contact_work;
     s["energy_balance_error_rel"] = eb.relative_balance_error(energy_floor_);
     s["residual_rel"] = residual_;
+    if (kinetic_) {
+      s["kinetic_damping_restarts"] = kinetic_->restarts();
+      s["kinetic_damping_dissipation"] = eb.kinetic_damping_dissipation;
+    }
+    if (!model_.stages.empty()) s["stages_completed"] = s["stages"].size();
     double v_total = 0;
     for (const LoadRegion& r : model_.loads) v_total += mechanics::enclosed_volume(r.surface, xf.data());
     s["volume"] = v_total;
@@ -477,6 +629,17 @@ class RunLoop {
     }
   } filter_totals_;
   std::optional<mechanics::SteadyRule> steady_;
+  std::optional<mechanics::KineticDamping> kinetic_;
+  // The staged protocol (Model::stages).
+  std::size_t stage_ = 0;        // the current stage (#stages: all done)
+  long stage_steps_ = 0;         // steps taken in it
+  long ramp_steps_ = 0, hold_steps_ = 0, window_steps_ = 1;  // StageSteps of the current stage
+  double stage_start_time_ = 0;
+  long stage_restarts0_ = 0;
+  bool stages_over_ = false, stage_forces_changed_ = false;
+  geometry::Vec3 watched_reference_ = geometry::Vec3::Zero(), watched_start_ = geometry::Vec3::Zero(),
+                 watched_previous_ = geometry::Vec3::Zero();
+  std::vector<double> nodal_from_, nodal_to_, body_base_, dead_load_;  // #nodes*3 [N]
   std::vector<double> gauges_, volumes_;                 // per load [Pa], [m^3]
   std::vector<char> body_active_;                        // per body force: on at the last step
   const std::vector<int>* tip_ = nullptr;                // end-rim nodes (tubes)

@@ -37,8 +37,15 @@ class SolverAdapter {
   virtual bool supports_extra_forces() const { return true; }  // contact, hinge couples
   virtual void set_extra_forces(ExtraForces fn) = 0;
   virtual void set_gauge_pressure(int load, double p) = 0;     // load k of Model::loads [Pa]
-  // The dead load (gravity, pushes) from now on (#nodes*3 [N], empty = none), booked as external work.
-  virtual void set_body_force(std::vector<double> f) = 0;
+  // The dead load (gravity, pushes, a stage's nodal forces) from now on (#nodes*3 [N], empty =
+  // none), booked as external work. Copied: a call with the same size allocates nothing.
+  virtual void set_body_force(const std::vector<double>& f) = 0;
+  // Holds a dof from now on at its current position (a stage's `fix`).
+  virtual void fix_dof(int node, int component) = 0;
+  // Kinetic damping (mechanics::KineticDamping): the kinetic energy of these nodes with the
+  // latest half-step velocities [J], and a restart from rest at the current positions.
+  virtual double kinetic_energy(const std::vector<int>& nodes) const = 0;
+  virtual void restart_from_rest() = 0;
   // Changes v_{n+1/2} after each velocity update (the contact model's continuous-collision filter).
   virtual void set_velocity_filter(mechanics::CentralDifference::VelocityFilter filter) = 0;
   // One step; the observer (if set) sees the whole mesh's state at t_n (x_n, v_{n-1/2}, v_{n+1/2}).
@@ -81,6 +88,15 @@ struct StepContext {
   bool final_step;                          // the last step of the run
 };
 
+// What RunOptions::on_stage_end sees at the end of a stage of a staged run, at t_n.
+struct StageEnd {
+  int index;                            // into Model::stages
+  const Stage& stage;
+  const mechanics::StepView& view;      // x_n, v_{n-1/2}, v_{n+1/2}
+  const SolverAdapter& solver;          // e.g. cell_fields(view.x), relative_residual()
+  const nlohmann::json& report;         // the stage's entry of summary.json "stages"
+};
+
 struct RunOptions {
   bool quiet = false;
   // Adds keys to summary.json at the end of a complete run (e.g. an exact solution to compare with).
@@ -91,6 +107,9 @@ struct RunOptions {
   // Called at every step (every step is then observed), after the loop's own checks; returning
   // false stops the run (status "stopped", complete: false), e.g. a study that has seen enough.
   std::function<bool(const StepContext&)> on_step;
+  // Called at the end of every stage of a staged run (Model::stages), e.g. to measure a
+  // quasi-static state.
+  std::function<void(const StageEnd&)> on_stage_end;
 };
 
 struct RunResult {

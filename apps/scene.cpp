@@ -197,9 +197,11 @@ std::vector<PressureSpec> parse_pressure(Section& top) {
   return loads;
 }
 
-std::vector<FixedSpec> parse_boundary_section(Section& m) {
+namespace {
+// [{group, components}] under `key` (boundary.fixed, stages[k].fix).
+std::vector<FixedSpec> parse_fixed_list(Section& m, const std::string& key) {
   std::vector<FixedSpec> fixed;
-  for_each_object(m, "fixed", "{group, components}", [&](Section& f, std::size_t) {
+  for_each_object(m, key, "{group, components}", [&](Section& f, std::size_t) {
     FixedSpec fs;
     fs.group = f.text("group", "", true);
     const std::string comp = f.text("components", "xyz");
@@ -211,8 +213,98 @@ std::vector<FixedSpec> parse_boundary_section(Section& m) {
     }
     fixed.push_back(fs);
   });
+  return fixed;
+}
+
+// Three finite numbers.
+std::array<double, 3> finite_vector(Section& s, const std::string& key, std::array<double, 3> fallback) {
+  if (!s.has(key)) {
+    s.numbers(key, {});  // marks it read
+    return fallback;
+  }
+  const std::vector<double> a = s.numbers(key, {}, 3);
+  for (double c : a)
+    if (!std::isfinite(c)) s.fail(key, "must be finite");
+  return {a[0], a[1], a[2]};
+}
+}  // namespace
+
+std::vector<FixedSpec> parse_boundary_section(Section& m) {
+  std::vector<FixedSpec> fixed = parse_fixed_list(m, "fixed");
   m.finish();
   return fixed;
+}
+
+std::vector<SelectionSpec> parse_selections(Section& top) {
+  std::vector<SelectionSpec> out;
+  for_each_object(top, "selections", "{name, groups, box}", [&](Section& s, std::size_t) {
+    SelectionSpec sel;
+    sel.name = s.text("name", "", true);
+    if (sel.name.empty()) s.fail("name", "must not be empty");
+    for (const SelectionSpec& other : out)
+      if (other.name == sel.name) s.fail("name", "\"" + sel.name + "\" names two selections");
+    sel.groups = s.strings("groups");
+    if (s.has("box")) {
+      Section b = s.section("box");
+      sel.box_min = finite_vector(b, "min", sel.box_min);
+      sel.box_max = finite_vector(b, "max", sel.box_max);
+      for (int c = 0; c < 3; ++c)
+        if (!(sel.box_min[c] <= sel.box_max[c])) b.fail("max", "must be >= min in every component");
+      b.finish();
+    }
+    out.push_back(std::move(sel));
+  });
+  return out;
+}
+
+std::vector<StageSpec> parse_stages(Section& top) {
+  std::vector<StageSpec> stages;
+  for_each_object(top, "stages", "{name, fix, nodal_forces, ramp_time, duration, until_steady, stop_if_unsteady}",
+                  [&](Section& s, std::size_t i) {
+    StageSpec st;
+    st.name = s.text("name", "stage_" + std::to_string(i));
+    st.fix = parse_fixed_list(s, "fix");
+    st.sets_forces = s.has("nodal_forces");
+    for_each_object(s, "nodal_forces", "{groups, force}", [&](Section& f, std::size_t) {
+      NodalForceSpec nf;
+      nf.groups = f.strings("groups");
+      if (nf.groups.empty()) f.fail("groups", "is required (the node or element groups loaded)");
+      if (!f.has("force")) f.fail("force", "is required (an array of 3 numbers [N], the total over the groups' nodes)");
+      nf.force = finite_vector(f, "force", nf.force);
+      st.forces.push_back(std::move(nf));
+    });
+    st.ramp_time = s.number("ramp_time", 0);
+    require_finite_non_negative(s, "ramp_time", st.ramp_time);
+    st.until_steady = s.has("until_steady");
+    if (st.until_steady) {
+      if (s.has("duration")) s.fail("duration", "a stage holds either for a duration or until_steady, not both");
+      Section h = s.section("until_steady");
+      st.hold.max_time = h.required_number("max_time");
+      require_positive(h, "max_time", st.hold.max_time);
+      st.hold.window = h.required_number("window");
+      require_positive(h, "window", st.hold.window);
+      if (!(st.hold.window <= st.hold.max_time)) h.fail("window", "must not exceed max_time");
+      st.hold.groups = h.strings("groups");
+      if (st.hold.groups.empty()) h.fail("groups", "is required (the watched node or element groups)");
+      st.hold.tolerance = h.required_number("tolerance");
+      require_positive(h, "tolerance", st.hold.tolerance);
+      st.hold.residual = h.number("residual", 0);
+      require_non_negative(h, "residual", st.hold.residual);
+      st.hold.max_displacement = h.number("max_displacement", st.hold.max_displacement);
+      require_positive(h, "max_displacement", st.hold.max_displacement);
+      h.finish();
+    } else {
+      st.duration = s.number("duration", 0);
+      require_finite_non_negative(s, "duration", st.duration);
+    }
+    st.stop_if_unsteady = s.boolean("stop_if_unsteady", true);
+    if (!std::isfinite(st.longest())) s.fail("", "its longest duration must be finite");
+    for (const StageSpec& other : stages)
+      if (other.name == st.name) s.fail("name", "\"" + st.name + "\" names two stages");
+    stages.push_back(std::move(st));
+  });
+  if (top.has("stages") && stages.empty()) top.fail("stages", "must list at least one stage");
+  return stages;
 }
 
 contact::ContactParams parse_contact_section(Section& m) {
@@ -309,9 +401,11 @@ std::vector<BodyForceSpec> parse_body_forces(Section& top) {
   return forces;
 }
 
-TimeSpec parse_time_section(Section& m, double damping_alpha) {
+TimeSpec parse_time_section(Section& m, double damping_alpha, double stages_end) {
   TimeSpec t;
-  t.end = m.required_number("end");
+  if (stages_end > 0 && m.has("end"))
+    m.fail("end", "a staged run lasts as long as its stages: remove time.end (or shorten the stages)");
+  t.end = m.number("end", stages_end, !(stages_end > 0));
   require_positive(m, "end", t.end);
   t.dt = m.number("dt", 0);
   require_non_negative(m, "dt", t.dt);
@@ -322,6 +416,8 @@ TimeSpec parse_time_section(Section& m, double damping_alpha) {
   require_non_negative(m, "steady_tolerance", t.steady_tolerance);
   if (t.steady_tolerance > 0 && !(damping_alpha > 0))
     m.fail("steady_tolerance", "needs damping.alpha > 0 (the steady state of an undamped run is never reached)");
+  if (t.steady_tolerance > 0 && stages_end > 0)
+    m.fail("steady_tolerance", "a staged run ends its stages by their own until_steady rules");
   m.finish();
   return t;
 }
@@ -372,6 +468,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     Section i = top.section("integrator");
     sc.integrator = parse_integrator_section(i);
   }
+  sc.selections = parse_selections(top);
   {
     Section m = top.section("boundary");
     sc.fixed = parse_boundary_section(m);
@@ -391,11 +488,22 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     Section m = top.section("damping");
     sc.damping_alpha = m.number("alpha", 0);
     require_non_negative(m, "alpha", sc.damping_alpha);
+    if (m.has("kinetic")) {
+      Section k = m.section("kinetic");
+      sc.kinetic_damping.on = true;
+      sc.kinetic_damping.groups = k.strings("groups");
+      sc.kinetic_damping.falling_steps = static_cast<int>(k.integer("falling_steps", 3, 1, 1000000));
+      k.finish();
+    }
     m.finish();
   }
+  sc.stages = parse_stages(top);
   {
-    Section m = top.section("time", true);
-    sc.time = parse_time_section(m, sc.damping_alpha);
+    double stages_end = 0;
+    for (const StageSpec& st : sc.stages) stages_end += st.longest();
+    if (!sc.stages.empty() && !(stages_end > 0)) top.fail("stages", "take no time: give one a duration, ramp_time or until_steady");
+    Section m = top.section("time", !sc.stages.empty() ? false : true);
+    sc.time = parse_time_section(m, sc.damping_alpha, stages_end);
   }
   {
     Section m = top.section("output");

@@ -124,6 +124,62 @@ struct BodyForceSpec {
   bool active(double t) const { return t >= start_time && t < end_time; }
 };
 
+// A named node set: the nodes of `groups` (node or element groups; empty = every node) inside
+// the axis-aligned box [box_min, box_max] of the reference positions (default: everywhere). It
+// becomes a node group of the mesh, usable wherever a group is named.
+struct SelectionSpec {
+  std::string name;
+  std::vector<std::string> groups;
+  std::array<double, 3> box_min{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity()};
+  std::array<double, 3> box_max{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::infinity()};
+};
+
+// Kinetic damping (dynamic relaxation, mechanics/kinetic_damping.hpp): a restart from rest once
+// the kinetic energy of the watched nodes has fallen for falling_steps steps in a row.
+struct KineticDampingSpec {
+  bool on = false;
+  std::vector<std::string> groups;  // watched nodes; empty = every node
+  int falling_steps = 3;
+};
+
+// A dead load on nodes: the total force [N], split equally over the nodes of `groups`.
+struct NodalForceSpec {
+  std::vector<std::string> groups;
+  std::array<double, 3> force{0, 0, 0};
+};
+
+// "until_steady" of a stage: after its ramp the stage holds, checked every `window`, until the
+// centroid c of the watched nodes moved less than tolerance x max(|c - c_reference|,
+// |c - c_stage_start|) over the last window and the static residual |F| / |F_ext| is at most `residual` (0: not checked); it ends
+// unsteady after max_time, or at once when |c - c_reference| exceeds max_displacement (runaway).
+struct HoldSpec {
+  double max_time = 0;   // [s]
+  double window = 0;     // [s]
+  std::vector<std::string> groups;  // watched nodes
+  double tolerance = 0;  // [-]
+  double residual = 0;   // [-]
+  double max_displacement = std::numeric_limits<double>::infinity();  // [m]
+};
+
+// One stage of a staged run (a quasi-static protocol: inflate, clamp, load in steps). At its
+// start the dofs of `fix` are held from their current positions; the nodal forces (if the stage
+// sets them; else the previous stage's stay) are ramped linearly from the previous stage's over
+// ceil(ramp_time / dt) steps; then it holds for `duration`, or until steady (HoldSpec).
+struct StageSpec {
+  std::string name;
+  std::vector<FixedSpec> fix;
+  bool sets_forces = false;
+  std::vector<NodalForceSpec> forces;
+  double ramp_time = 0;   // [s]
+  double duration = 0;    // [s], without until_steady
+  bool until_steady = false;
+  HoldSpec hold;
+  bool stop_if_unsteady = true;  // an unsteady stage ends the run (e.g. a collapse)
+  double longest() const { return ramp_time + (until_steady ? hold.max_time : duration); }
+};
+
 struct Scene {
   std::string file;  // path it was read from (for messages)
   nlohmann::json source;  // the scene as read: written to DIR/scene.json, so every run can be rerun
@@ -137,12 +193,15 @@ struct Scene {
   gas::NetworkSpec gas;             // compartments named like the mesh's compartments
   gas::IntegratorSettings integrator;
   std::vector<FixedSpec> fixed;
+  std::vector<SelectionSpec> selections;  // named node sets, made before any group is resolved
   bool has_contact = false;          // a "contact" section: penalty self-contact (papers/physics.md §2)
   contact::ContactParams contact;    // stiffness 0 in the scene = automatic (apps::contact_parameters)
   std::vector<HingeSpec> hinges;
   std::vector<PointMassSpec> point_masses;
   std::vector<BodyForceSpec> body_forces;  // "gravity" first, then "body_forces"
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
+  KineticDampingSpec kinetic_damping;  // damping.kinetic
+  std::vector<StageSpec> stages;  // a staged run (empty: one run to time.end)
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
   TimeSpec time;
   OutputSpec output;
@@ -167,7 +226,10 @@ contact::ContactParams parse_contact_section(Section& m);
 std::vector<HingeSpec> parse_drives_section(Section& d, bool has_gas);
 std::vector<PointMassSpec> parse_point_masses(Section& top);
 std::vector<BodyForceSpec> parse_body_forces(Section& top);
-TimeSpec parse_time_section(Section& m, double damping_alpha);
+std::vector<SelectionSpec> parse_selections(Section& top);
+std::vector<StageSpec> parse_stages(Section& top);
+// stages_end > 0 (a staged run): time.end is not given; it is set to the stages' longest total.
+TimeSpec parse_time_section(Section& m, double damping_alpha, double stages_end = 0);
 OutputSpec parse_output_section(Section& m, double end_time);
 
 }  // namespace inflate_app

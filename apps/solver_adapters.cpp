@@ -42,7 +42,10 @@ class SpringmassAdapter final : public SolverAdapter {
   const std::vector<double>& node_masses() const override { return sim_.masses(); }
   void set_extra_forces(ExtraForces fn) override { sim_.set_extra_forces(std::move(fn)); }
   void set_gauge_pressure(int load, double p) override { sim_.set_gauge_pressure(load, p); }
-  void set_body_force(std::vector<double> f) override { sim_.set_body_force(std::move(f)); }
+  void set_body_force(const std::vector<double>& f) override { sim_.set_body_force(f); }
+  void fix_dof(int node, int component) override { sim_.fix_dof(node, component); }
+  double kinetic_energy(const std::vector<int>& nodes) const override { return sim_.kinetic_energy(nodes); }
+  void restart_from_rest() override { sim_.restart_from_rest(); }
   void set_velocity_filter(mechanics::CentralDifference::VelocityFilter f) override { sim_.set_velocity_filter(std::move(f)); }
   void step(const Observer* observer) override { sim_.step(observer); }
   const mechanics::EnergyBook& energy() const override { return sim_.energy(); }
@@ -88,7 +91,10 @@ class FemAdapter final : public SolverAdapter {
   const std::vector<double>& node_masses() const override { return solver_.masses(); }
   void set_extra_forces(ExtraForces fn) override { solver_.set_extra_forces(std::move(fn)); }
   void set_gauge_pressure(int load, double p) override { solver_.set_gauge_pressure(load, p); }
-  void set_body_force(std::vector<double> f) override { solver_.set_body_force(std::move(f)); }
+  void set_body_force(const std::vector<double>& f) override { solver_.set_body_force(f); }
+  void fix_dof(int node, int component) override { solver_.fix_dof(node, component); }
+  double kinetic_energy(const std::vector<int>& nodes) const override { return solver_.kinetic_energy(nodes); }
+  void restart_from_rest() override { solver_.restart_from_rest(); }
   void set_velocity_filter(mechanics::CentralDifference::VelocityFilter f) override {
     solver_.set_velocity_filter(std::move(f));
   }

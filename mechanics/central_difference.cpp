@@ -8,8 +8,8 @@
 namespace mechanics {
 
 double EnergyBook::relative_balance_error(double floor) const {
-  const double scale = std::max({std::abs(external_work), std::abs(contact_work), damping_dissipation, initial_strain,
-                                 kinetic + strain, peak_energy, floor, 1e-300});
+  const double scale = std::max({std::abs(external_work), std::abs(contact_work), damping_dissipation,
+                                 kinetic_damping_dissipation, initial_strain, kinetic + strain, peak_energy, floor, 1e-300});
   return std::abs(balance_error()) / scale;
 }
 
@@ -64,23 +64,43 @@ void CentralDifference::add_node_mass(int node, double mass) {
     if (inv_mass_[3 * node + c] != 0) inv_mass_[3 * node + c] = 1.0 / mass_[node];
 }
 
-void CentralDifference::set_body_force(std::vector<double> f) {
+void CentralDifference::set_body_force(const std::vector<double>& f) {
   if (!f.empty() && f.size() != x_.size())
     throw std::invalid_argument("set_body_force: " + std::to_string(f.size()) + " entries for " +
                                 std::to_string(x_.size()) + " dofs");
-  f_body_ = std::move(f);
+  f_body_.assign(f.begin(), f.end());
 }
 
 void CentralDifference::update_velocities(bool use_extra) {
   for (std::size_t i = 0; i < f_body_.size(); ++i) f_ext_[i] += f_body_[i];
-  const bool start = !started_ || restart_, first = !started_;
-  StepSums s = central_difference_velocities(
-      x_.size(), f_int_.data(), f_ext_.data(), use_extra ? f_extra_.data() : nullptr, inv_mass_.data(),
-      [this](std::size_t i) { return mass_[i / 3]; }, v_old_.data(), v_new_.data(), dt_, alpha_, start);
+  const bool start = !started_ || restart_, first = !started_, restarting = started_ && restart_;
+  const auto mass_of_dof = [this](std::size_t i) { return mass_[i / 3]; };
+  const double* f_extra = use_extra ? f_extra_.data() : nullptr;
+  // Kinetic damping: the step as it would have been without the restart. Its halves over the
+  // step x_{n-1} -> x_n (the works with v_{n-1/2}) are booked as for any step; the balance kinetic
+  // energy the restart takes away is booked as kinetic_damping_dissipation. The balance stays an
+  // identity of the scheme across restarts.
+  StepSums unrestarted;
+  if (restarting) {
+    v_unrestarted_.resize(v_new_.size());
+    unrestarted = central_difference_velocities(x_.size(), f_int_.data(), f_ext_.data(), f_extra, inv_mass_.data(),
+                                                mass_of_dof, v_old_.data(), v_unrestarted_.data(), dt_, alpha_, false);
+  }
+  StepSums s = central_difference_velocities(x_.size(), f_int_.data(), f_ext_.data(), f_extra, inv_mass_.data(),
+                                             mass_of_dof, v_old_.data(), v_new_.data(), dt_, alpha_, start);
   if (filter_) apply_filter(s, use_extra);
   started_ = true;
   restart_ = false;
-  book_step(energy_, s, dt_, alpha_, first, start);
+  if (restarting) {
+    StepSums booked = s;
+    booked.ext_old = unrestarted.ext_old;
+    booked.extra_old = unrestarted.extra_old;
+    booked.damping_old = unrestarted.damping_old;
+    book_step(energy_, booked, dt_, alpha_, false, false);
+    energy_.kinetic_damping_dissipation += 0.5 * (unrestarted.kinetic2_balance - s.kinetic2_balance);
+  } else {
+    book_step(energy_, s, dt_, alpha_, first, first);
+  }
   if (!std::isfinite(s.kinetic2)) non_finite_ = true;  // a sum over every dof: any NaN or inf shows
 }
 

@@ -39,13 +39,16 @@ struct EnergyBook {
   double initial_kinetic_balance = 0;  // at t_0: -1/8 m (dt F_0/m)^2 from the start v_{-1/2} = -dt F_0/2m
   double contact_work = 0;         // of the extra (contact, hinge) forces: minus the penalty energy
                                    // stored and the contact damping dissipated
+  // Removed by kinetic damping: at each restart from rest, the balance kinetic energy the step
+  // would have had, 1/2 m v_{n-1/2}.v_{n+1/2} without the restart, minus the one it has.
+  double kinetic_damping_dissipation = 0;
   // The first half of the last step's trapezoid, 1/2 dt F_n . v_{n+1/2} (and the damping's), [J]:
   // booked with the next step.
   double carry_external = 0, carry_contact = 0, carry_damping = 0;
   double peak_energy = 0;          // the largest kinetic + strain booked so far (book_step)
   double balance_error() const {
-    return kinetic_balance + strain + damping_dissipation - external_work - contact_work - initial_strain -
-           initial_kinetic_balance;
+    return kinetic_balance + strain + damping_dissipation + kinetic_damping_dissipation - external_work - contact_work -
+           initial_strain - initial_kinetic_balance;
   }
   // |balance error| over a scale that cannot vanish: the largest of the work done (external,
   // contact), the energy dissipated, the initial strain energy, the current and the peak
@@ -100,8 +103,9 @@ StepSums central_difference_velocities(std::size_t ndof, const double* f_int, co
 
 // Books one step's sums [J]: kinetic energies at t_n, and the works and dissipation of the step
 // from x_{n-1} to x_n completed (the trapezoid's second half). first: the run's first step (the
-// initial kinetic_balance is kept); restart: the velocities were reset (first step or kinetic
-// damping), so the step to x_n is closed with the left rule (twice its first half).
+// initial kinetic_balance is kept); restart: the step to x_n is closed with the left rule (twice
+// its first half), for a velocity reset whose v_{n-1/2} is lost (CentralDifference keeps it: a
+// kinetic-damping restart books the step as it would have been, see kinetic_damping_dissipation).
 void book_step(EnergyBook& book, const StepSums& sums, double dt, double alpha, bool first, bool restart);
 
 // The state at time t_n handed to an observer (output, history) before x advances.
@@ -128,7 +132,7 @@ class CentralDifference {
   void add_node_mass(int node, double mass);  // [kg], before the first step
   // A dead load held until changed, e.g. gravity m_i g (#nodes*3 [N]; empty = none): added to the
   // solver's f_ext at every step, so that its work is booked as external_work.
-  void set_body_force(std::vector<double> f);
+  void set_body_force(const std::vector<double>& f);  // copied: no allocation at the same size
   // A velocity filter run after each velocity update, before the positions advance: it may
   // change v_{n+1/2} in place given x_n and dt (e.g. the continuous-collision filter of the
   // contact model). A change dv on a dof is booked as the force m dv (1 + alpha dt/2)/dt of that
@@ -180,6 +184,7 @@ class CentralDifference {
   std::vector<double> f_body_;    // #nodes*3 or empty
   VelocityFilter filter_;
   std::vector<double> v_unfiltered_;  // v_{n+1/2} before the filter
+  std::vector<double> v_unrestarted_;  // a restart: v_{n+1/2} as it would have been without it
   double dt_, alpha_;
   double time_ = 0;
   long step_ = 0;

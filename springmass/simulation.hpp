@@ -37,7 +37,7 @@ class Simulation {
   // Adds a lumped mass [kg] to a node (e.g. a rigid tip fitting), before the first step.
   void add_node_mass(int node, double mass) { cd_.add_node_mass(node, mass); }
   // A dead load (#nodes*3 [N], empty = none), e.g. gravity: mechanics::CentralDifference::set_body_force.
-  void set_body_force(std::vector<double> f) { cd_.set_body_force(std::move(f)); }
+  void set_body_force(const std::vector<double>& f) { cd_.set_body_force(f); }
   // mechanics::CentralDifference::set_velocity_filter (the contact model's continuous-collision filter).
   void set_velocity_filter(mechanics::CentralDifference::VelocityFilter fn) { cd_.set_velocity_filter(std::move(fn)); }
   int add_pressure_region(PressureRegion region);

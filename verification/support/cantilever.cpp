@@ -3,10 +3,9 @@
 
 #include "verification/support/cantilever.hpp"
 
-#include "geometry/components.hpp"
+#include "apps/run_loop.hpp"
 #include "mechanics/hinge_drive.hpp"
 #include "mechanics/hinge_law.hpp"
-#include "mechanics/kinetic_damping.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -16,6 +15,8 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
+#include <tuple>
 
 namespace verification {
 
@@ -45,12 +46,16 @@ struct Setup {
   double inflation_time = 0.03;          // zero-load inflation [s]
   double ramp_time = 4e-3;               // load ramp between stages [s]
   double max_hold = 0.3;                 // longest hold per stage [s]
-  // Steady: over one window the slope moved < settle_tol (relative) and the static residual
-  // |F_int + F_p + F_tip| / |F_p| is below residual_tol.
+  // Steady (a stage's until_steady): over one window the tip rim's centroid moved less than
+  // settle_tol x its displacement from the reference, and the static residual
+  // |F_int + F_p + F_tip| / |F_ext| is below residual_tol.
   double settle_window = 2e-3;           // [s]
   double settle_tol = 2e-4;
   double residual_tol = 1e-6;
-  double runaway_slope = 5.0;            // Y' beyond which the tube has collapsed
+  // A tip displacement beyond which the tube has collapsed (the stage ends at once): L / 2, a
+  // section rotation of ~30 deg about the base, far beyond the largest steady stage.
+  double runaway_displacement = 0.12;    // [m]
+  mechanics::Material material{1.08e8, 0.3, 910, 104e-6};  // the one-fold-tube film (papers/physics.md §6)
 };
 
 Vec3 node(const std::vector<double>& x, int i) { return Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]); }
@@ -109,38 +114,120 @@ std::string sibling_points(const CaseContext& ctx, const std::string& other) {
   const std::filesystem::path p = std::filesystem::path(ctx.out_dir).parent_path() / other / "cantilever_points.csv";
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
+
+// The protocol as an `inflate run` scene (papers/hinge_law.md §8): the capped tube; while it
+// inflates the base cap stays in its plane z = 0 (no section rotation) but follows the tube
+// radially, rigid in-plane motion held at the four rim points on the axes; kinetic damping; then
+// the stages: inflate at zero load, clamp (all dofs of the base cap and rim held: a rigid end
+// fitting in its inflated shape, so the shear reaction spreads over the whole rim), and one stage
+// per tip load (total [N] along +y shared by the tip rim nodes, a dead load), each ramped and held
+// until steady.
+nlohmann::json cantilever_scene(const Setup& s, const std::string& name, const std::vector<double>& tip_loads) {
+  using nlohmann::json;
+  const double tiny = 1e-9 * s.radius, far = 10.0;  // [m]
+  json j;
+  j["name"] = name;
+  j["mesh"] = {{"shape", "tube"}, {"radius", s.radius}, {"length", s.length}, {"edge_length", s.edge},
+               {"compartments", 1}, {"structured", true}};
+  j["material"] = {{"youngs_modulus", s.material.youngs_modulus}, {"poisson_ratio", s.material.poisson_ratio},
+                   {"density", s.material.density}, {"thickness", s.material.thickness}};
+  j["membrane"] = {{"strain", "green"}, {"wrinkling", "tension_field"}};
+  j["pressure"] = {{"gauge", s.pressure}};
+  j["selections"] = json::array(
+      {{{"name", "base_on_x_axis"}, {"groups", {"start_rim"}}, {"box", {{"min", {-far, -tiny, -far}}, {"max", {far, tiny, far}}}}},
+       {{"name", "base_on_y_axis"}, {"groups", {"start_rim"}}, {"box", {{"min", {-tiny, -far, -far}}, {"max", {tiny, far, far}}}}},
+       // Kinetic damping watches the wall's motion away from the ends: the slack outer annuli of
+       // the flat end caps flap with ~1e-12 J and, counted in, trigger a restart every few steps,
+       // which turns the relaxation into a crawl (residual stuck at 3e-4 after 0.1 s).
+       {{"name", "wall_interior"}, {"groups", {"wall"}},
+        {"box", {{"min", {-far, -far, s.radius * (1 + 1e-9)}}, {"max", {far, far, s.length - s.radius * (1 + 1e-9)}}}}}});
+  j["boundary"] = {{"fixed", json::array({{{"group", "cap_start"}, {"components", "z"}},
+                                          {{"group", "base_on_x_axis"}, {"components", "y"}},
+                                          {{"group", "base_on_y_axis"}, {"components", "x"}}})}};
+  // A restart once the watched energy has fallen for kinetic_damping_falling steps: at h = 1.5 mm
+  // the spring-mass wall's energy has a per-step ripple which, taken for peaks, restarted it
+  // every ~6 steps (papers/hinge_law.md §8).
+  j["damping"] = {{"alpha", s.alpha}};
+  if (s.kinetic_damping) j["damping"]["kinetic"] = {{"groups", {"wall_interior"}}, {"falling_steps", s.kinetic_damping_falling}};
+  json stages = json::array({{{"name", "inflate"}, {"duration", s.inflation_time}},
+                             {{"name", "clamp"}, {"fix", json::array({{{"group", "cap_start"}, {"components", "xy"}}})}}});
+  for (std::size_t k = 0; k < tip_loads.size(); ++k)
+    stages.push_back({{"name", "load_" + std::to_string(k)},
+                      {"nodal_forces", json::array({{{"groups", {"end_rim"}}, {"force", {0.0, tip_loads[k], 0.0}}}})},
+                      {"ramp_time", s.ramp_time},
+                      {"until_steady", {{"max_time", s.max_hold}, {"window", s.settle_window}, {"groups", {"end_rim"}},
+                                        {"tolerance", s.settle_tol}, {"residual", s.residual_tol},
+                                        {"max_displacement", s.runaway_displacement}}}});
+  j["stages"] = stages;
+  j["time"] = {{"dt_safety", 0.9}};
+  j["output"] = {{"interval", 0.1}, {"history_interval", 1e-3}};
+  return j;
+}
+
+// The wrinkle state of every element at x (cell field "wrinkle_state": 0 taut, 1 wrinkled, 2 slack).
+std::vector<double> wrinkle_states(const inflate_app::SolverAdapter& solver, const double* x) {
+  for (geometry::VtuField& f : solver.cell_fields(x))
+    if (f.name == "wrinkle_state") return std::move(f.values);
+  throw std::logic_error("the solver writes no wrinkle_state cell field");
+}
+
+// The inflated radius (mean over the middle half of the wall) and length (tip rim centroid z) [m].
+std::pair<double, double> inflated_size(const geometry::Mesh& mesh, const Setup& s, const double* x) {
+  double radius = 0;
+  int count = 0;
+  for (int i = 0; i < mesh.num_nodes(); ++i) {
+    const Vec3& q = mesh.positions[i];
+    if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > 0.25 * s.length && q.z() < 0.75 * s.length) {
+      radius += std::hypot(x[3 * i], x[3 * i + 1]);
+      ++count;
+    }
+  }
+  const std::vector<int>& tip_rim = mesh.node_groups.at("end_rim");
+  double z = 0;
+  for (int i : tip_rim) z += x[3 * i + 2];
+  return {radius / count, z / static_cast<double>(tip_rim.size())};
+}
 }  // namespace
 
-CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_label,
-                          const CantileverSolverFactory& make_solver) {
+CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver, const std::string& solver_label) {
+  namespace ia = inflate_app;
   const auto wall0 = std::chrono::steady_clock::now();
   CaseResult r;
   Setup s;
   if (ctx.full) s.edge *= 0.6;
-  const geometry::Mesh mesh = geometry::make_tube(s.radius, s.length, s.edge, 1, true);
-  const mechanics::Material material{1.08e8, 0.3, 910, 104e-6};  // the one-fold-tube film (papers/physics.md §6)
-  const double E = material.youngs_modulus, t = material.thickness, nu = material.poisson_ratio;
-  const std::unique_ptr<CantileverSolver> solver = make_solver(mesh, material, s.pressure, s.alpha);
-  CantileverSolver& sim = *solver;
-  const double dt = sim.dt();
+  const double E = s.material.youngs_modulus, t = s.material.thickness, nu = s.material.poisson_ratio;
+  auto model_of = [&](const nlohmann::json& scene, const std::string& dir) {
+    return ia::assemble_model(ia::parse_scene(scene.dump(), dir + "/scene.json"));
+  };
 
-  // Clamp while inflating: the base cap stays in its plane z = 0 (no section rotation) but follows
-  // the inflating tube radially; rigid in-plane motion is held at the four rim points on the axes.
-  const std::vector<int>& base_rim = geometry::node_group(mesh, "start_rim");
-  const std::vector<int>& tip_rim = geometry::node_group(mesh, "end_rim");
-  for (int i = 0; i < mesh.num_nodes(); ++i)
-    if (std::abs(mesh.positions[i].z()) < 1e-12) sim.fix_dof(i, 2);
-  for (int i : base_rim) {
-    const Vec3& q = mesh.positions[i];
-    if (std::abs(q.y()) < 1e-9 * s.radius) sim.fix_dof(i, 1);
-    if (std::abs(q.x()) < 1e-9 * s.radius) sim.fix_dof(i, 0);
+  // 1. Inflate at zero load (the scene's first stages alone): the inflated radius and length
+  //    define T and Y, and so the tip loads of the stages.
+  double radius = 0, length = 0;
+  {
+    const std::string dir = ctx.out_dir + "/runs/inflation";
+    const ia::Model model = model_of(cantilever_scene(s, ctx.id + "_inflation", {}), dir);
+    ia::RunOptions opt;
+    opt.quiet = true;
+    opt.on_stage_end = [&](const ia::StageEnd& e) {
+      if (e.index == 0) std::tie(radius, length) = inflated_size(model.mesh, s, e.view.x);
+    };
+    const ia::RunResult res = ia::run_solver(model, solver, dir, opt);
+    if (!res.complete || !(radius > 0)) throw std::runtime_error("cantilever inflation: " + res.status);
   }
-  // Tip load along +y shared equally by the tip rim nodes (dead load).
-  double load = 0;  // [N]
+  const double p = s.pressure, mmax = M_PI * p * radius * radius * radius;
+  std::vector<double> targets = {0.1, 0.2, 0.3, 0.4};
+  for (int k = 0; k <= 14; ++k) targets.push_back(0.45 + 0.025 * k);
+  for (double T : {0.85, 0.9, 0.925, 0.95, 0.975, 1.0, 1.025, 1.05, 1.1}) targets.push_back(T);
+  std::vector<double> loads;  // [N]
+  for (double T : targets) loads.push_back(T * mmax / length);
+
+  // 2. The whole protocol: the same inflation, the clamp, the load stages.
+  const std::string dir = ctx.out_dir + "/runs/cantilever";
+  const nlohmann::json scene = cantilever_scene(s, ctx.id, loads);
+  const ia::Model model = model_of(scene, dir);
+  const geometry::Mesh& mesh = model.mesh;
+  const std::vector<int>& tip_rim = mesh.node_groups.at("end_rim");
   const int n_tip = static_cast<int>(tip_rim.size());
-  sim.set_extra_forces([&](const double*, const double*, double* f) {
-    for (int i : tip_rim) f[3 * i + 1] += load / n_tip;
-  });
   // The section rotation is read one radius inside the tip: the rim itself is distorted by the
   // nodal loads (papers/hinge_law.md §8).
   const double z_meas_ref = s.length - s.radius;
@@ -156,113 +243,62 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     profile_rings.push_back(mechanics::tube_ring_nodes(mesh, f * s.radius, 0.99 * s.radius));
     profile_z.push_back(mesh.positions[profile_rings.back()[0]].z());
   }
-  // Wall moment at a section z [N m]: the tip load about the section centroid (the pressure on
-  // the part beyond a cut acts through the cut's centroid).
-  auto moment_at = [&](double z) {
-    double m = 0;
-    for (int i : tip_rim) m += (sim.positions()[3 * i + 2] - z) * load / n_tip;
-    return m;
-  };
-  // One step of the relaxation: viscous damping alpha, and with kinetic damping a restart from
-  // rest at x_n once the kinetic energy has passed a peak (fallen for kinetic_damping_falling
-  // steps: at h = 1.5 mm the spring-mass wall's energy has a per-step ripple which, taken for
-  // peaks, restarted it every ~6 steps; papers/hinge_law.md §8).
-  // The peaks are those of the wall's motion, away from the ends: the slack outer annuli of the
-  // flat end caps flap with ~1e-12 J and, counted in, trigger a restart every few steps, which
-  // turns the relaxation into a crawl (residual stuck at 3e-4 after 0.1 s).
-  std::vector<int> wall_nodes;
-  for (int i = 0; i < mesh.num_nodes(); ++i) {
-    const Vec3& q = mesh.positions[i];
-    if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > s.radius && q.z() < s.length - s.radius) wall_nodes.push_back(i);
-  }
-  mechanics::KineticDamping kinetic_damping(s.kinetic_damping_falling);
-  auto advance = [&]() {
-    sim.step();
-    if (s.kinetic_damping) kinetic_damping.after_step(sim, wall_nodes);
-  };
-  auto run_for = [&](double duration) {
-    const long n = static_cast<long>(std::ceil(duration / dt));
-    for (long k = 0; k < n && !sim.non_finite(); ++k) advance();
-  };
-
-  // 1. Inflate at zero load to a steady state; the inflated radius and length define T and Y.
-  // Then the base becomes a rigid clamp in its inflated shape (a stiff end fitting): all dofs of
-  // the base cap and rim are held, so the shear reaction spreads over the whole rim.
-  run_for(s.inflation_time);
-  for (int i = 0; i < mesh.num_nodes(); ++i)
-    if (std::abs(mesh.positions[i].z()) < 1e-12)
-      for (int c = 0; c < 2; ++c) sim.fix_dof(i, c);
-  double radius = 0;
-  int count = 0;
-  for (int i = 0; i < mesh.num_nodes(); ++i) {
-    const Vec3& q = mesh.positions[i];
-    if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > 0.25 * s.length && q.z() < 0.75 * s.length) {
-      radius += std::hypot(sim.positions()[3 * i], sim.positions()[3 * i + 1]);
-      ++count;
-    }
-  }
-  radius /= count;
-  Vec3 tip = Vec3::Zero();
-  for (int i : tip_rim) tip += node(sim.positions(), i);
-  const double length = tip.z() / n_tip;
-  const double p = s.pressure, mmax = M_PI * p * radius * radius * radius;
-  const double slope_scale = E * t / (p * length);  // Y' = slope_scale tan psi
-  const double xi = z_meas / s.length;
-  const double tan0 = ring_tan_psi(meas_ring, sim.positions());
   // The first wall ring beside the clamp: its axial displacement shows the crease (§8).
   double z_first = s.length;
   for (const Vec3& q : mesh.positions)
     if (std::hypot(q.x(), q.y()) > 0.99 * s.radius && q.z() > 1e-9) z_first = std::min(z_first, q.z());
   const std::vector<int> first_wall_ring = mechanics::tube_ring_nodes(mesh, z_first, 0.99 * s.radius);
-  const std::vector<double> x_inflated = sim.positions();
-  const double tan0_inner = ring_tan_psi(inner_ring, sim.positions());
-  std::vector<double> tan0_profile, flat0_profile;
-  for (const auto& ring : profile_rings) {
-    tan0_profile.push_back(ring_tan_psi(ring, sim.positions()));
-    flat0_profile.push_back(ring_flattening(ring, sim.positions()));
-  }
-  const double xi_inner = z_inner / s.length;
-  const double inflation_residual = sim.relative_residual();
-  if (!ctx.quiet)
-    std::cerr << "  " << mesh.num_nodes() << " nodes, dt " << dt << " s; inflated r = " << radius << " m, L = "
-              << length << " m (residual " << inflation_residual << "); slope read at xi = " << xi << "\n";
+  const double slope_scale = E * t / (p * length);  // Y' = slope_scale tan psi
+  const double xi = z_meas / s.length, xi_inner = z_inner / s.length;
 
-  // 2. Load stages: ramp the tip load to T_target, hold until the slope is steady.
-  std::vector<double> targets = {0.1, 0.2, 0.3, 0.4};
-  for (int k = 0; k <= 14; ++k) targets.push_back(0.45 + 0.025 * k);
-  for (double T : {0.85, 0.9, 0.925, 0.95, 0.975, 1.0, 1.025, 1.05, 1.1}) targets.push_back(T);
+  // Measured at the end of each stage.
+  double inflation_residual = NAN, tan0 = 0, tan0_inner = 0;
+  std::vector<double> x_inflated, tan0_profile, flat0_profile;
   std::vector<StagePoint> pts;
   std::vector<std::vector<double>> profile_rows;
-  double collapse_T = NAN;
-  const long n_ramp = static_cast<long>(std::ceil(s.ramp_time / dt));
-  const long window = static_cast<long>(std::ceil(s.settle_window / dt));
-  for (double T_target : targets) {
-    const double load0 = load, load1 = T_target * mmax / length;
-    for (long k = 1; k <= n_ramp; ++k) {
-      load = load0 + (load1 - load0) * k / n_ramp;
-      advance();
-    }
-    StagePoint sp;
-    sp.T_target = T_target;
-    const long restarts0 = kinetic_damping.restarts();
-    double prev = ring_tan_psi(meas_ring, sim.positions()) - tan0;
-    while (sp.hold < s.max_hold && !sim.non_finite()) {
-      run_for(window * dt);
-      sp.hold += window * dt;
-      const double now = ring_tan_psi(meas_ring, sim.positions()) - tan0;
-      if (std::abs(now - prev) <= s.settle_tol * std::abs(now) && sim.relative_residual() <= s.residual_tol) {
-        sp.steady = true;
-        break;
+  long restarts_total = 0;
+  ia::RunOptions opt;
+  opt.quiet = true;
+  opt.on_stage_end = [&](const ia::StageEnd& e) {
+    const double* x = e.view.x;
+    if (e.index == 0) {  // inflated: the zero of the slopes and flattenings
+      const auto [rad, len] = inflated_size(mesh, s, x);
+      if (rad != radius || len != length) throw std::logic_error("cantilever: the two inflations differ");
+      inflation_residual = e.solver.relative_residual();
+      x_inflated.assign(x, x + 3 * mesh.num_nodes());
+      tan0 = ring_tan_psi(meas_ring, x_inflated);
+      tan0_inner = ring_tan_psi(inner_ring, x_inflated);
+      for (const auto& ring : profile_rings) {
+        tan0_profile.push_back(ring_tan_psi(ring, x_inflated));
+        flat0_profile.push_back(ring_flattening(ring, x_inflated));
       }
-      prev = now;
-      if (std::abs(now) * slope_scale > s.runaway_slope) break;
+      if (!ctx.quiet)
+        std::cerr << "  " << mesh.num_nodes() << " nodes, dt " << e.view.dt << " s; inflated r = " << radius << " m, L = "
+                  << length << " m (residual " << inflation_residual << "); slope read at xi = " << xi << "\n";
+      return;
     }
-    sp.slope = slope_scale * (ring_tan_psi(meas_ring, sim.positions()) - tan0);
-    sp.residual = sim.relative_residual();
-    sp.restarts = kinetic_damping.restarts() - restarts0;
+    if (e.index < 2) return;  // the clamp
+    const std::size_t k = static_cast<std::size_t>(e.index - 2);
+    const double load = loads[k];
+    const std::vector<double> xs(x, x + 3 * mesh.num_nodes());
+    // Wall moment at a section z [N m]: the tip load about the section centroid (the pressure on
+    // the part beyond a cut acts through the cut's centroid).
+    auto moment_at = [&](double z) {
+      double m = 0;
+      for (int i : tip_rim) m += (xs[3 * i + 2] - z) * load / n_tip;
+      return m;
+    };
+    StagePoint sp;
+    sp.T_target = targets[k];
+    sp.steady = e.report.at("steady").get<bool>();
+    sp.hold = e.report.at("hold_time").get<double>();
+    sp.residual = e.report.at("relative_residual").get<double>();
+    sp.restarts = e.report.value("kinetic_damping_restarts", 0L);
+    restarts_total += sp.restarts;
+    sp.slope = slope_scale * (ring_tan_psi(meas_ring, xs) - tan0);
     sp.T = moment_at(0.0) / mmax;
-    for (int i : first_wall_ring) sp.crease = std::min(sp.crease, sim.positions()[3 * i + 2] - x_inflated[3 * i + 2]);
-    sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, sim.positions()) - tan0_inner);
+    for (int i : first_wall_ring) sp.crease = std::min(sp.crease, xs[3 * i + 2] - x_inflated[3 * i + 2]);
+    sp.segment = sp.slope - slope_scale * (ring_tan_psi(inner_ring, xs) - tan0_inner);
     if (sp.T < 1) {
       sp.segment_exact = hinge::slope_at(sp.T, xi, nu_stress_criterion) - hinge::slope_at(sp.T, xi_inner, nu_stress_criterion);
       sp.exact = hinge::slope_at(sp.T, xi, nu_stress_criterion);
@@ -271,36 +307,42 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
     // Along the tube: ring slope vs exact, and the flattening of the section against the
     // elastic Brazier estimate of a pressurised membrane ring, zeta = F^2 (p r / E t) / 4
     // (papers/hinge_law.md §8), with the exact local curvature F(T_local).
-    for (std::size_t k = 0; k < profile_rings.size(); ++k) {
-      const double zx = profile_z[k] / s.length, T_local = moment_at(profile_z[k]) / mmax;
+    for (std::size_t j = 0; j < profile_rings.size(); ++j) {
+      const double zx = profile_z[j] / s.length, T_local = moment_at(profile_z[j]) / mmax;
       const double F_local = T_local < 1 ? hinge::curvature(T_local, nu_stress_criterion) : NAN;
-      profile_rows.push_back({sp.T, profile_z[k] / s.radius, slope_scale * (ring_tan_psi(profile_rings[k], sim.positions()) - tan0_profile[k]),
+      profile_rows.push_back({sp.T, profile_z[j] / s.radius, slope_scale * (ring_tan_psi(profile_rings[j], xs) - tan0_profile[j]),
                               sp.T < 1 ? hinge::slope_at(sp.T, zx, nu_stress_criterion) : NAN, T_local,
-                              ring_flattening(profile_rings[k], sim.positions()) - flat0_profile[k],
+                              ring_flattening(profile_rings[j], xs) - flat0_profile[j],
                               F_local * F_local * p * radius / (4 * E * t), sp.steady ? 1.0 : 0.0});
     }
     // Wrinkling in the interior (2 r from either end) against the local moment.
-    for (int e : mesh.element_groups.at("wall")) {
-      const auto& tri = mesh.triangles[e];
+    const std::vector<double> state = wrinkle_states(e.solver, x);
+    for (int el : mesh.element_groups.at("wall")) {
+      const auto& tri = mesh.triangles[el];
       const double zc = (mesh.positions[tri[0]].z() + mesh.positions[tri[1]].z() + mesh.positions[tri[2]].z()) / 3;
       if (zc < 2 * s.radius || zc > s.length - 2 * s.radius) continue;
       const double local = moment_at(zc) / mmax;
       sp.interior_max_T = std::max(sp.interior_max_T, local);
-      if (!sim.wrinkled(e)) continue;
+      if (state[el] != 1.0) continue;
       ++sp.wrinkled;
       if (!(local >= sp.wrinkled_min_T)) sp.wrinkled_min_T = local;
     }
     if (!ctx.quiet)
-      std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  segment/exact " << sp.segment / sp.segment_exact << "  wrinkled " << sp.wrinkled
-                << "  hold " << sp.hold << " s, restarts " << kinetic_damping.restarts() << ", wall " << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() << " s" << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
+      std::cerr << "  T " << sp.T << "  Y'(xi) " << sp.slope << "  exact " << sp.exact << "  segment/exact " << sp.segment / sp.segment_exact
+                << "  wrinkled " << sp.wrinkled << "  hold " << sp.hold << " s, restarts " << sp.restarts << ", wall "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() << " s"
+                << (sp.steady ? "" : "  (not steady: collapsed)") << "\n";
     pts.push_back(sp);
-    if (!sp.steady || sim.non_finite()) {
-      // The load level without equilibrium is the stage's target: the measured T of a collapsing
-      // tube falls as its tip swings in and shortens the lever arm.
-      collapse_T = sp.T_target;
-      break;
-    }
-  }
+  };
+  const ia::RunResult res = ia::run_solver(model, solver, dir, opt);
+  const double dt = res.summary.at("dt").get<double>();
+  // The load level without equilibrium is the stage's target (the measured T of a collapsing tube
+  // falls as its tip swings in and shortens the lever arm); a run that diverged in a stage
+  // collapsed at that stage's target.
+  double collapse_T = NAN;
+  if (!pts.empty() && !pts.back().steady) collapse_T = pts.back().T_target;
+  else if (res.status == "diverged" && pts.size() < targets.size()) collapse_T = targets[pts.size()];
+  if (!ctx.quiet) std::cerr << "  run " << res.status << (res.summary.contains("message") ? ": " + res.summary["message"].get<std::string>() : "") << "\n";
 
   // 3. Criteria.
   // Onset bracket: the last stage without interior wrinkles bounds it from below by its largest
@@ -359,7 +401,8 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver_labe
   r.data["max_relative_segment_rotation_error_T_le_0.9"] = worst_segment;
   r.data["highest_steady_target_T"] = highest_steady;
   r.data["max_relative_residual_steady_stages"] = worst_residual;
-  r.data["kinetic_damping_restarts"] = kinetic_damping.restarts();
+  r.data["kinetic_damping_restarts"] = restarts_total;
+  r.data["run_status"] = res.status;
   // The clamp zone at the last steady stage with T <= 0.9 (papers/hinge_law.md §8): excess ring
   // slope over the exact one along the tube, and the section flattening beside its Brazier estimate.
   for (std::size_t k = pts.size(); k-- > 0;)
