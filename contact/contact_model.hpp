@@ -87,7 +87,10 @@ struct FilterStats {
   int flagged_pairs = 0;    // pairs of the first pass that could come within their floor
   int impulses = 0;         // inelastic impulses applied (all passes)
   int passes = 0;           // impulse passes (0: nothing flagged)
-  int frozen_nodes = 0;     // nodes stopped by the last-resort fallback
+  int impact_zones = 0;     // rigid impact zones formed after the impulse passes (Bridson et al. 2002, §7.4)
+  int zone_nodes = 0;       // nodes moved rigidly in them
+  int zone_rounds = 0;      // rounds of zone growth
+  int frozen_nodes = 0;     // nodes stopped by the last-resort fallback (a zone with a held node, or none settled)
   bool candidates_rebuilt = false;  // the step reached beyond the stored candidate list
   double kinetic_change = 0;  // change of 1/2 m v.v of v_{n+1/2} by the filter [J], <= 0
   double seconds = 0;
@@ -212,6 +215,11 @@ class ContactModel {
   std::vector<double> step_;            // #nodes*3 dt v (the step) of the filter [m]
   std::vector<double> step_len_;        // #nodes |step| [m]
   std::vector<char> frozen_;            // #nodes
+  std::vector<int> zone_parent_;        // #nodes: union-find forest of the impact zones (-1: in none)
+  std::vector<int> zone_members_;       // scratch: nodes of the zones, grouped by root
+  std::vector<double> zone_contraction_;  // by zone root: cos(theta/2) of its rotation (0: not rigid)
+  void move_zones_rigidly(const double* x, double* v, double dt);
+  bool settled_by_zone(const int* nodes, double d0);  // the 4 nodes of a candidate pair
   std::vector<double> scratch_velocity_;  // v before the filter (when it acts)
   std::vector<std::array<int, 2>> unsafe_;  // (kind 0 pt / 1 ee, candidate index)
   FilterStats filter_stats_;

@@ -4,10 +4,14 @@
 // conservative advancement on closest-point distances (the distance of two primitives changes
 // by at most the sum of their nodes' largest relative displacements, Mirtich 1996; the additive
 // form of Li, Kaufman & Jiang 2021); response by inelastic normal impulses (Bridson, Fedkiw &
-// Anderson 2002, §7.2) and, as the last resort that makes the guarantee unconditional, by stopping
-// the nodes of the pairs still flagged (x_{n+1} = x_n, which was clear).
+// Anderson 2002, §7.2), then rigid impact zones (§7.4) and, as the last resort that makes the
+// guarantee unconditional, by stopping the nodes of the pairs still flagged (x_{n+1} = x_n, which
+// was clear).
 
 #include "contact/contact_model.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cfloat>
@@ -50,6 +54,14 @@ double closest_segment_points(const double* p0, const double* p1, const double* 
   for (int m = 0; m < 3; ++m) diff[m] = r[m] + s * d1[m] - t * d2[m];
   return std::sqrt(dot(diff, diff));
 }
+
+// The root of node a's impact zone (path halving).
+int zone_root(std::vector<int>& parent, int a) {
+  while (parent[a] != a) a = parent[a] = parent[parent[a]];
+  return a;
+}
+
+constexpr int max_zone_rounds = 32;
 
 // One candidate as four nodes: point-triangle (A; I, J, K) or edge-edge (P0, P1; Q0, Q1).
 struct Quad {
@@ -256,6 +268,94 @@ void ContactModel::for_each_unsafe(const double* x, const double* u, Visit visit
   }
 }
 
+// Each zone (a tree of zone_parent_) as a rigid body: mass M, centre c, momentum P, angular
+// momentum L about c, inertia I; V = P / M, omega = I^-1 L; node i's step is the exact rigid
+// motion dt V + (R(omega dt) - 1)(x_i - c) (Rodrigues), so x_{n+1} is a rotated and shifted copy
+// of the zone at x_n and sum m_i v_i = P exactly. A zone with a held node (inverse mass 0) is held.
+void ContactModel::move_zones_rigidly(const double* x, double* v, double dt) {
+  const int n = num_nodes_;
+  zone_members_.clear();
+  for (int i = 0; i < n; ++i)
+    if (zone_parent_[i] >= 0) zone_members_.push_back(i);
+  std::sort(zone_members_.begin(), zone_members_.end(), [&](int a, int b) {
+    const int ra = zone_root(zone_parent_, a), rb = zone_root(zone_parent_, b);
+    return ra != rb ? ra < rb : a < b;
+  });
+  int zones = 0;
+  for (std::size_t begin = 0; begin < zone_members_.size();) {
+    const int root = zone_root(zone_parent_, zone_members_[begin]);
+    std::size_t end = begin;
+    while (end < zone_members_.size() && zone_root(zone_parent_, zone_members_[end]) == root) ++end;
+    ++zones;
+    bool held = false;
+    double M = 0, c[3] = {0, 0, 0}, P[3] = {0, 0, 0};
+    for (std::size_t k = begin; k < end; ++k) {
+      const int a = zone_members_[k];
+      if (inv_mass_[a] == 0) held = true;
+      const double m = held ? 0.0 : 1.0 / inv_mass_[a];
+      M += m;
+      for (int d = 0; d < 3; ++d) c[d] += m * x[3 * a + d], P[d] += m * v[3 * a + d];
+    }
+    double Vz[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    if (!held && M > 0) {
+      for (int d = 0; d < 3; ++d) c[d] /= M, Vz[d] = P[d] / M;
+      Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d L = Eigen::Vector3d::Zero();
+      for (std::size_t k = begin; k < end; ++k) {
+        const int a = zone_members_[k];
+        const double m = 1.0 / inv_mass_[a];
+        const Eigen::Vector3d r(x[3 * a] - c[0], x[3 * a + 1] - c[1], x[3 * a + 2] - c[2]);
+        const Eigen::Vector3d va(v[3 * a], v[3 * a + 1], v[3 * a + 2]);
+        I += m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+        L += m * r.cross(va);
+      }
+      // A zone on a line has no inertia about it: the pseudo-inverse spins it about no axis it lacks.
+      const Eigen::Vector3d omega = I.completeOrthogonalDecomposition().solve(L);
+      if (omega.allFinite())
+        for (int d = 0; d < 3; ++d) w[d] = omega[d];
+    }
+    const Eigen::Vector3d axis_angle = Eigen::Vector3d(w[0], w[1], w[2]) * dt;
+    const double theta = axis_angle.norm();
+    // The chord x + tau (R - 1) r of a rotation by theta contracts every distance of the zone by
+    // at most |1 - tau + tau e^{i theta}| >= cos(theta / 2) (at tau = 1/2), held zones by none.
+    zone_contraction_[root] = held ? 1.0 : std::cos(0.5 * std::min(theta, M_PI));
+    const Eigen::Matrix3d R = theta > 0 ? Eigen::AngleAxisd(theta, axis_angle / theta).toRotationMatrix()
+                                        : Eigen::Matrix3d::Identity();
+    for (std::size_t k = begin; k < end; ++k) {
+      const int a = zone_members_[k];
+      double l2 = 0;
+      if (held) {
+        for (int d = 0; d < 3; ++d) v[3 * a + d] = 0;
+      } else {
+        const Eigen::Vector3d r(x[3 * a] - c[0], x[3 * a + 1] - c[1], x[3 * a + 2] - c[2]);
+        const Eigen::Vector3d turn = R * r - r;
+        for (int d = 0; d < 3; ++d) v[3 * a + d] = Vz[d] + turn[d] / dt;
+      }
+      for (int d = 0; d < 3; ++d) {
+        step_[3 * a + d] = dt * v[3 * a + d];
+        l2 += step_[3 * a + d] * step_[3 * a + d];
+      }
+      step_len_[a] = std::sqrt(l2);
+    }
+    begin = end;
+  }
+  filter_stats_.impact_zones = zones;
+  filter_stats_.zone_nodes = static_cast<int>(zone_members_.size());
+}
+
+// A pair whose four nodes move in one rigid zone: its distance on the step stays >= c d0, c the
+// zone's chord contraction (move_zones_rigidly), so it is safe if c d0 is above its floor (xi, or
+// d0/2 inside xi), with a margin for round-off. The judge may not see it: sliding a rigid zone
+// at d0 just above xi leaves it too little room to advance in its 64 samples.
+bool ContactModel::settled_by_zone(const int* node, double d0) {
+  if (zone_parent_.empty() || zone_parent_[node[0]] < 0) return false;
+  const int root = zone_root(zone_parent_, node[0]);
+  for (int k = 1; k < 4; ++k)
+    if (zone_parent_[node[k]] < 0 || zone_root(zone_parent_, node[k]) != root) return false;
+  const double floor = d0 >= filter_separation_ ? filter_separation_ : 0.5 * d0;
+  return zone_contraction_[root] * d0 * (1 - 1e-12) >= floor;
+}
+
 const FilterStats& ContactModel::filter_velocities(const double* x, double* v, double dt) {
   filter_stats_ = FilterStats{};
   const double h = params_.thickness, s = params_.skin;
@@ -339,17 +439,45 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
     if (flagged == 0) break;
     filter_stats_.passes = pass + 1;
   }
+  // Rigid impact zones (Provot 1997; Bridson, Fedkiw & Anderson 2002, §7.4): the nodes of the
+  // pairs still flagged are joined into zones, each moved as one rigid body over the step (its
+  // linear momentum exactly and its angular momentum to O(omega dt) kept), in which no distance
+  // changes but by the chord of the rotation (< theta^2/8 relative, theta = |omega| dt), so
+  // pairs within a zone are settled. A zone's new motion may flag pairs with its neighbours, which
+  // then join it: rounds until none is flagged. The node stops below stay the last resort.
+  zone_parent_.assign(n, -1);
+  zone_contraction_.assign(n, 0.0);
+  for (int round = 0; round < max_zone_rounds; ++round) {
+    int flagged = 0;
+    for_each_unsafe(x, step_.data(), [&](const Quad& q, const Verdict& vd) {
+      if (settled_by_zone(q.node, vd.d0)) return;
+      ++flagged;
+      int root = -1;
+      for (int a : q.node) {
+        if (zone_parent_[a] < 0) zone_parent_[a] = a;
+        const int ra = zone_root(zone_parent_, a);
+        if (root < 0) root = ra;
+        else if (ra != root) zone_parent_[ra] = root;
+      }
+    });
+    if (flagged == 0) break;
+    remember();
+    filter_stats_.zone_rounds = round + 1;
+    move_zones_rigidly(x, v, dt);
+  }
   // Last resort: stop the nodes of every pair still flagged until none is. Each round stops at
   // least one moving node (a pair whose four nodes are stopped keeps its distance d0 > floor),
   // so it ends, at the latest with x_{n+1} = x_n.
   frozen_.assign(n, 0);
   for (;;) {
     int stopped = 0;
-    for_each_unsafe(x, step_.data(), [&](const Quad& q, const Verdict&) {
+    for_each_unsafe(x, step_.data(), [&](const Quad& q, const Verdict& vd) {
+      if (settled_by_zone(q.node, vd.d0)) return;
       for (int a : q.node) {
         if (frozen_[a]) continue;
         remember();
         frozen_[a] = 1;
+        if (zone_parent_[a] >= 0) zone_contraction_[zone_root(zone_parent_, a)] = 0;  // no longer rigid
         ++stopped;
         for (int m = 0; m < 3; ++m) v[3 * a + m] = 0, step_[3 * a + m] = 0;
         step_len_[a] = 0;

@@ -7,6 +7,7 @@
 #include "contact/contact_model.hpp"
 #include "contact_test_support.hpp"
 #include "geometry/proximity.hpp"
+#include "geometry/shapes.hpp"
 #include "mechanics/central_difference.hpp"
 
 #include <boost/test/unit_test.hpp>
@@ -142,6 +143,52 @@ BOOST_AUTO_TEST_CASE(random_fast_motion_of_two_sheets_keeps_every_pair_above_its
       }
     }
   }
+}
+
+// A stack of three sheets, the outer two driven at each other at 10 h* per step through a middle
+// one at rest: a pair's impulse undoes its neighbour's, the Gauss-Seidel passes cannot settle the
+// sandwich, and the rigid impact zones must (Bridson, Fedkiw & Anderson 2002, §7.4): every pair
+// stays above its floor on the whole step, the linear momentum is kept to round-off and the
+// angular momentum to O(omega dt), and no node is stopped.
+BOOST_AUTO_TEST_CASE(a_crushed_stack_is_settled_by_rigid_impact_zones_with_momentum_kept) {
+  const double h = 0.02, l = 0.05, dt = 1e-3;
+  const int n = 4;
+  Mesh bottom = geometry::make_structured_rectangle(n * l, n * l, n, n), middle = bottom, top = bottom;
+  const Eigen::AngleAxisd rot(0.4, Vec3::UnitZ());
+  const Vec3 centre(0.5 * n * l, 0.5 * n * l, 0);
+  for (auto& p : middle.positions) p = rot * (p - centre) + centre + Vec3(0.013, 0.007, 0.5 * h);
+  for (auto& p : top.positions) p = rot.inverse() * (p - centre) + centre + Vec3(-0.011, 0.017, h);
+  const Mesh mesh = contact_test::merge(contact_test::merge(bottom, middle), top);
+  ContactParams p;
+  p.thickness = h;
+  p.stiffness = 0;
+  p.separation = 0.1;
+  ContactModel model(mesh, p);
+  std::vector<double> mass(mesh.num_nodes(), 1.0);
+  model.set_masses(mass);
+  std::vector<double> x = contact_test::flat(mesh.positions), f(x.size(), 0.0), v(x.size(), 0.0);
+  const int nb = bottom.num_nodes(), nm = middle.num_nodes();
+  for (int i = 0; i < mesh.num_nodes(); ++i) v[3 * i + 2] = i < nb ? 10 * h / dt : i >= nb + nm ? -10 * h / dt : 0.0;
+  const std::vector<double> v0 = v;
+  model.add_forces(x.data(), v.data(), f.data());
+  const contact::FilterStats& s = model.filter_velocities(x.data(), v.data(), dt);
+  BOOST_TEST(s.flagged_pairs > 0);
+  BOOST_TEST(s.impact_zones >= 1);
+  BOOST_TEST(s.frozen_nodes == 0);
+  BOOST_TEST(worst_floor_ratio(mesh, model, x, v, dt, 0.1 * h) >= 1.0);
+  Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero(), l0 = Vec3::Zero(), l1 = Vec3::Zero();
+  double l_scale = 0;
+  for (int i = 0; i < mesh.num_nodes(); ++i) {
+    const Vec3 xi(x[3 * i], x[3 * i + 1], x[3 * i + 2]) ;
+    const Vec3 a(v0[3 * i], v0[3 * i + 1], v0[3 * i + 2]), b(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    p0 += mass[i] * a, p1 += mass[i] * b, l0 += mass[i] * xi.cross(a), l1 += mass[i] * xi.cross(b);
+    l_scale += mass[i] * xi.norm() * a.norm();
+  }
+  BOOST_TEST((p1 - p0).norm() < 1e-12 * 3 * h / dt * mesh.num_nodes());
+  BOOST_TEST_MESSAGE("zones " << s.impact_zones << ", zone nodes " << s.zone_nodes << ", rounds " << s.zone_rounds
+                              << ", angular momentum change / scale " << (l1 - l0).norm() / l_scale);
+  // The chord of each zone's rotation: O(omega dt), large in this violent step (1.8 %).
+  BOOST_TEST((l1 - l0).norm() < 5e-2 * l_scale);
 }
 
 // Central differences with the filter: the filter's velocity change is booked as an extra force,
