@@ -13,6 +13,8 @@ void check_fem_mpi_model(const Model& m) {
   const Scene& sc = m.scene;
   if (sc.has_gas) throw SceneError(sc.file, "gas", "the distributed FE run takes a prescribed pressure only");
   if (sc.has_contact) throw SceneError(sc.file, "contact", "the distributed FE run has no self-contact");
+  if (!sc.cables.empty())
+    throw SceneError(sc.file, "cables", "the distributed FE run has no cables (use inflate run, either solver)");
   if (!sc.body_forces.empty())
     throw SceneError(sc.file, sc.body_forces.front().name == "gravity" ? "gravity" : "body_forces",
                      "the distributed FE run has no body forces (use inflate run --solver fem)");

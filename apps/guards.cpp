@@ -52,6 +52,7 @@ MeshEstimate estimate_mesh(const MeshSpec& s) {
     const double bytes = static_cast<double>(fs::file_size(s.file, ec));
     e.triangles = ec ? 0.0 : bytes / 30;
     e.nodes = 0.5 * e.triangles;
+  } else if (s.shape == "none") {  // cables only: no triangles
   } else if (s.preset == "paper") {  // the paper's counts (README, mesh.preset)
     e.triangles = s.shape == "tube" ? 48 : s.shape == "torus" ? 288 : 720;
     e.nodes = s.shape == "tube" ? 30 : s.shape == "torus" ? 144 : 362;

@@ -25,6 +25,7 @@ geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file, const Work
   check_mesh_size(s, file, limits);
   const bool paper = s.preset == "paper";
   try {
+    if (s.shape == "none") return geometry::Mesh{};  // cables only (the model adds their nodes)
     if (s.shape == "file") return geometry::read_msh(s.file);
     if (s.shape == "disc") return geometry::make_disc(s.radius, s.edge_length);
     if (s.shape == "capped_cylinder") return geometry::make_capped_cylinder(s.radius, s.length, s.edge_length, s.structured);
@@ -151,10 +152,11 @@ MeshScene load_mesh_scene(const std::string& path) {
   {
     Section m = top.section("mesh", true);
     sc.mesh = parse_mesh_section(m);
+    if (sc.mesh.shape == "none") m.fail("shape", "\"none\" has no mesh to write (a scene of cables alone)");
   }
   if (top.has("fold")) sc.fold = top.raw("fold");
   for (const char* run_key : {"material", "membrane", "pressure", "boundary", "damping", "time", "output", "solver",
-                              "gas", "integrator", "contact"})
+                              "gas", "integrator", "contact", "cables"})
     if (top.has(run_key)) top.raw(run_key);  // belongs to `inflate run`; not read here
   top.finish();
   return sc;

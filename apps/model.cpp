@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -29,6 +30,11 @@ void resolve_parts(Model& m) {
   m.membrane.strain = sc.membrane.strain;
   m.membrane.wrinkling = sc.membrane.wrinkling;
   for (const PartSpec& p : sc.parts) m.part_names.push_back(p.name);
+  if (sc.parts.empty()) {
+    // no membrane (mesh.shape none, cables only): a valid material that no element uses
+    m.membrane.material = mechanics::Material{1.0, 0.0, 1.0, 1.0};
+    return;
+  }
   if (sc.parts.size() == 1 && sc.parts[0].groups.empty()) {
     m.membrane.material = sc.parts[0].material;  // the one-part shorthand: no per-element table
     return;
@@ -168,6 +174,86 @@ void resolve_supports(Model& m) {
   }
 }
 
+// Cables: each end resolved to a node (mesh node, single-node group, or a node added at a
+// point or an anchor), the interior nodes added on the straight line between the ends (reference
+// and start state alike), the segments of equal rest length; anchors held. Before the supports,
+// so that the added nodes are in fully_held.
+void resolve_cables(Model& m, std::vector<int>& anchors) {
+  const Scene& sc = m.scene;
+  m.membrane_nodes = m.mesh.num_nodes();
+  std::map<std::array<double, 3>, int> points;  // nodes added at `point` ends, shared
+  auto add_node = [&](const geometry::Vec3& X, const geometry::Vec3& x0) {
+    m.mesh.positions.push_back(X);
+    m.initial_positions.push_back(x0);
+    return m.mesh.num_nodes() - 1;
+  };
+  auto end_node = [&](const CableEndSpec& e, const std::string& key) {
+    const geometry::Vec3 p(e.point[0], e.point[1], e.point[2]);
+    switch (e.kind) {
+      case CableEndSpec::Kind::node:
+        if (e.node >= m.membrane_nodes)
+          throw SceneError(sc.file, key + ".node", std::to_string(e.node) + " is not a mesh node (the mesh has " +
+                                                       std::to_string(m.membrane_nodes) + ")");
+        return e.node;
+      case CableEndSpec::Kind::group: {
+        const auto it = m.mesh.node_groups.find(e.group);
+        if (it == m.mesh.node_groups.end() || it->second.size() != 1)
+          throw SceneError(sc.file, key + ".group", "\"" + e.group + "\" is not a node group of one node (node groups: " +
+                                                        names_of(m.mesh.node_groups) + ")");
+        return it->second.front();
+      }
+      case CableEndSpec::Kind::point: {
+        const auto it = points.find(e.point);
+        if (it != points.end()) return it->second;
+        return points[e.point] = add_node(p, p);
+      }
+      case CableEndSpec::Kind::anchor:
+        anchors.push_back(add_node(p, p));
+        return anchors.back();
+    }
+    return -1;
+  };
+  for (std::size_t k = 0; k < sc.cables.size(); ++k) {
+    const CableSpec& c = sc.cables[k];
+    const std::string key = "cables[" + std::to_string(k) + "]";
+    CableInfo info;
+    info.name = c.name;
+    if (m.mesh.node_groups.count(c.name))
+      throw SceneError(sc.file, key + ".name", "\"" + c.name + "\" is already a node group of the mesh");
+    const int a = end_node(c.from, key + ".from"), b = end_node(c.to, key + ".to");
+    if (a == b) throw SceneError(sc.file, key + ".to", "is the same node as from");
+    const geometry::Vec3 Xa = m.mesh.positions[a], Xb = m.mesh.positions[b];
+    const geometry::Vec3 xa = m.initial_positions[a], xb = m.initial_positions[b];
+    info.reference_chord = (Xb - Xa).norm();
+    info.rest_length = c.length > 0 ? c.length : info.reference_chord / (1 + c.prestrain);
+    if (!(info.rest_length > 0))
+      throw SceneError(sc.file, key, "the ends coincide in the reference state: give the cable's length");
+    info.nodes.push_back(a);
+    for (int j = 1; j < c.segments; ++j) {
+      const double s = static_cast<double>(j) / c.segments;
+      info.nodes.push_back(add_node(Xa + s * (Xb - Xa), xa + s * (xb - xa)));
+    }
+    info.nodes.push_back(b);
+    info.first_segment = static_cast<int>(m.cables.segments().size());
+    info.segments = c.segments;
+    for (int j = 0; j < c.segments; ++j) {
+      mechanics::CableSegment seg;
+      seg.a = info.nodes[j];
+      seg.b = info.nodes[j + 1];
+      seg.rest_length = info.rest_length / c.segments;
+      seg.axial_stiffness = c.material.axial_stiffness();
+      seg.mass_per_length = c.material.mass_per_length();
+      seg.wave_speed = c.material.wave_speed();
+      seg.cable = static_cast<int>(k);
+      m.cables.add_segment(seg);
+    }
+    std::vector<int> group = info.nodes;
+    std::sort(group.begin(), group.end());
+    m.mesh.node_groups[c.name] = group;
+    m.cable_info.push_back(std::move(info));
+  }
+}
+
 void resolve_body_forces(Model& m) {
   for (const BodyForceSpec& b : m.scene.body_forces) {
     BodyForce f;
@@ -222,7 +308,7 @@ void check_step_estimate(const Scene& sc, const WorkLimits& limits) {
   std::string how = given.str();
   if (!(dt > 0)) {
     // no edge_length (the paper's counts, a mesh file): known after meshing (time_step)
-    if (sc.mesh.preset == "paper" || sc.mesh.shape == "file") return;
+    if (sc.mesh.preset == "paper" || sc.mesh.shape == "file" || sc.mesh.shape == "none") return;
     double c_max = 0;
     for (const PartSpec& p : sc.parts) {
       const mechanics::Material& m = p.material;
@@ -261,7 +347,13 @@ Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   m.mesh = build_mesh(scene.mesh, scene.file, limits);
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
   resolve_parts(m);
+  std::vector<int> anchors;
+  resolve_cables(m, anchors);
   resolve_supports(m);
+  for (int node : anchors) {
+    for (int c = 0; c < 3; ++c) m.fixed_dofs.push_back({node, c});
+    m.fully_held[node] = 1;
+  }
   resolve_body_forces(m);
   check_hinges(m);
   resolve_loads(m);

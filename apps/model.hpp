@@ -8,6 +8,7 @@
 #include "apps/guards.hpp"
 #include "apps/scene.hpp"
 #include "geometry/mesh.hpp"
+#include "mechanics/cable.hpp"
 #include "mechanics/follower_pressure.hpp"
 #include "mechanics/material.hpp"
 
@@ -37,6 +38,17 @@ struct BodyForce {
   bool active(double t) const { return t >= start_time && t < end_time; }
 };
 
+// A cable of the scene resolved to nodes: its segments are Model::cables.segments()
+// [first_segment, first_segment + segments), its nodes (ends included, in order) are the node
+// group of its name.
+struct CableInfo {
+  std::string name;
+  std::vector<int> nodes;      // segments + 1 nodes from `from` to `to`
+  int first_segment = 0, segments = 0;
+  double rest_length = 0;      // [m], the whole cable
+  double reference_chord = 0;  // |X_to - X_from| [m]
+};
+
 struct Model {
   Scene scene;                                   // the scene as read; contact.skin/stiffness as given
   geometry::Mesh mesh;                           // reference (rest lengths, masses)
@@ -48,6 +60,12 @@ struct Model {
   std::vector<char> fully_held;                  // #nodes: 1 where all three dofs are held
   std::vector<std::pair<int, double>> point_masses;  // (node, mass [kg]): each group's mass split equally
   std::vector<BodyForce> body_forces;            // gravity and pushes
+  // Tension-only cables (Scene::cables). Their interior nodes and the nodes of `point` and
+  // `anchor` ends are appended to the mesh's nodes (mesh.positions and initial_positions, after
+  // the membrane's: membrane_nodes), on no triangle; anchors are held in fixed_dofs.
+  mechanics::CableNetwork cables;
+  std::vector<CableInfo> cable_info;
+  int membrane_nodes = 0;                        // nodes of the membrane mesh (the first ones)
   WorkLimits limits;                             // the guards it was assembled under (time_step checks the steps)
 
   // Prescribed loads (no gas) / gas-coupled loads (load k is compartment k).

@@ -51,7 +51,20 @@ void SolverAdapter::write_serial_state(const std::string& file, const Model& mod
       vel.values.push_back(v.velocity(d));
       acc.values.push_back(v.acceleration(d));
     }
-  geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, {disp, vel, acc}, cell_fields(v.x));
+  std::vector<geometry::VtuField> cells = cell_fields(v.x);
+  if (model.cables.empty()) {
+    geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, {disp, vel, acc}, cells);
+    return;
+  }
+  // Cable segments as line cells after the triangles: the membrane fields are 0 on them, the
+  // cell field cable_tension (Eq C1 of mechanics/cable.hpp) [N] is 0 on the triangles.
+  std::vector<std::array<int, 2>> lines;
+  for (const mechanics::CableSegment& sg : model.cables.segments()) lines.push_back({sg.a, sg.b});
+  for (geometry::VtuField& f : cells) f.values.resize(f.values.size() + lines.size() * f.components, 0.0);
+  geometry::VtuField tension{"cable_tension", 1, std::vector<double>(model.mesh.num_triangles(), 0.0)};
+  for (double t : model.cables.tensions(v.x)) tension.values.push_back(t);
+  cells.push_back(std::move(tension));
+  geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, lines, {disp, vel, acc}, cells);
 }
 
 namespace {
@@ -177,6 +190,13 @@ class RunLoop {
       for (const BodyForce& b : model_.body_forces) summary_["body_forces"].push_back(b.name);
     }
     summary_["nodes"] = model_.mesh.num_nodes();
+    if (!model_.cables.empty()) {
+      summary_["cables"] = nlohmann::json::array();
+      for (const CableInfo& c : model_.cable_info) summary_["cables"].push_back(c.name);
+      summary_["cable_segments"] = model_.cables.segments().size();
+      summary_["cable_nodes_added"] = model_.mesh.num_nodes() - model_.membrane_nodes;
+      summary_["dt_cable_bound"] = model_.cables.stable_time_step();
+    }
     summary_["triangles"] = model_.mesh.num_triangles();
     summary_["damping_alpha"] = sc_.damping_alpha;
     summary_["complete"] = false;
@@ -198,6 +218,10 @@ class RunLoop {
     if (per_load_columns())
       for (const LoadRegion& r : model_.loads) hist_ << ",p_gauge_" << r.name << ",V_" << r.name;
     if (contact_) hist_ << ",contact_pairs,penalty_energy,max_penetration";
+    if (!model_.cables.empty()) {
+      hist_ << ",cable_strain_energy,cable_max_tension";
+      for (const CableInfo& c : model_.cable_info) hist_ << ",tension_max_" << c.name;
+    }
     hinges_.write_header(hist_);
     if (tip_) hist_ << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
     for (const auto& p : probes_) hist_ << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
@@ -313,12 +337,24 @@ class RunLoop {
       const auto& cs = contact_->stats();
       hist_ << "," << cs.active_pairs() << "," << cs.penalty_energy << "," << cs.max_penetration;
     }
+    if (!model_.cables.empty()) write_cable_columns(v.x);
     hinges_.write_columns(hist_, v.x);
     if (tip_) write_tip_columns(hist_, *tip_, v);
     for (const auto& p : probes_)
       for (int c = 0; c < 3; ++c) hist_ << "," << v.x[3 * p.second + c] - model_.mesh.positions[p.second][c];
     hist_ << "\n";
     hist_.flush();
+  }
+
+  // Cables (mechanics/cable.hpp): their strain energy [J], the largest axial force of all and of
+  // each cable [N] at x_n; the largest over the observed steps goes to summary.json.
+  void write_cable_columns(const double* x) {
+    const std::vector<double> per_cable = model_.cables.max_tension_per_cable(x);
+    double t_max = 0;
+    for (double t : per_cable) t_max = std::max(t_max, t);
+    cable_max_tension_ = std::max(cable_max_tension_, t_max);
+    hist_ << "," << model_.cables.strain_energy(x) << "," << t_max;
+    for (double t : per_cable) hist_ << "," << t;
   }
 
   // Diverged: a non-finite value in any dof, or (after the first steps, once the energies are
@@ -425,6 +461,18 @@ class RunLoop {
         s["contact_filter_wall_time_s"] = filter_totals_.seconds;
       }
     }
+    if (!model_.cables.empty()) {
+      // at the final state, and the largest axial force of the history rows
+      const std::vector<double> t = model_.cables.max_tension_per_cable(xf.data());
+      s["cable_strain_energy"] = model_.cables.strain_energy(xf.data());
+      s["cable_max_tension_over_run"] = cable_max_tension_;
+      double t_max = 0;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        s["cable_max_tension_" + model_.cable_info[k].name] = t[k];
+        t_max = std::max(t_max, t[k]);
+      }
+      s["cable_max_tension"] = t_max;
+    }
     if (gas_) gas_->add_summary(s);
     solver_.add_final_summary(s);
     for (const auto& p : probes_)
@@ -491,6 +539,7 @@ class RunLoop {
   std::string status_ = "finished", message_;
   double residual_ = std::nan("");
   double max_penetration_ = 0;
+  double cable_max_tension_ = 0;  // [N] over the history rows
   double energy_floor_ = 0;  // [J] Model::energy_floor(), the balance error's smallest scale
   double last_observed_time_ = 0;
   std::vector<double> final_positions_;

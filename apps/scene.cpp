@@ -21,9 +21,13 @@ namespace fs = std::filesystem;
 MeshSpec parse_mesh_section(Section& m) {
   MeshSpec spec;
   spec.shape = m.text("shape", "", true);
-  static const std::set<std::string> shapes = {"disc", "capped_cylinder", "sphere", "tube", "torus", "reflector", "file"};
+  static const std::set<std::string> shapes = {"disc", "capped_cylinder", "sphere", "tube", "torus", "reflector", "file", "none"};
   if (!shapes.count(spec.shape))
-    m.fail("shape", "\"" + spec.shape + "\" is not a shape (disc, capped_cylinder, sphere, tube, torus, reflector, file)");
+    m.fail("shape", "\"" + spec.shape + "\" is not a shape (disc, capped_cylinder, sphere, tube, torus, reflector, file, none)");
+  if (spec.shape == "none") {  // no membrane: a scene of cables alone (its nodes are the cables')
+    m.finish();
+    return spec;
+  }
   if (spec.shape == "file") {
     // A triangle mesh of the user's (.msh, read by geometry::read_msh): physical surfaces are
     // element groups, physical curves node groups. The path is relative to the scene's folder.
@@ -309,6 +313,71 @@ std::vector<BodyForceSpec> parse_body_forces(Section& top) {
   return forces;
 }
 
+namespace {
+CableEndSpec parse_cable_end(Section& e) {
+  CableEndSpec end;
+  int given = 0;
+  for (const char* k : {"node", "group", "point", "anchor"}) given += e.has(k);
+  if (given != 1) e.fail("", "must give exactly one of node, group, point, anchor");
+  auto xyz = [&](const std::string& key) {
+    const std::vector<double> p = e.numbers(key, {}, 3);
+    for (double c : p)
+      if (!std::isfinite(c)) e.fail(key, "must be finite");
+    return std::array<double, 3>{p[0], p[1], p[2]};
+  };
+  if (e.has("node")) {
+    end.kind = CableEndSpec::Kind::node;
+    end.node = static_cast<int>(e.integer("node", 0, 0, 1000000000, true));
+  } else if (e.has("group")) {
+    end.kind = CableEndSpec::Kind::group;
+    end.group = e.text("group", "", true);
+  } else if (e.has("point")) {
+    end.kind = CableEndSpec::Kind::point;
+    end.point = xyz("point");
+  } else {
+    end.kind = CableEndSpec::Kind::anchor;
+    end.point = xyz("anchor");
+  }
+  e.finish();
+  return end;
+}
+}  // namespace
+
+std::vector<CableSpec> parse_cables(Section& top) {
+  std::vector<CableSpec> cables;
+  std::set<std::string> names;
+  for_each_object(top, "cables", "{from, to, segments, diameter, youngs_modulus, density, length | prestrain, name}",
+                  [&](Section& c, std::size_t i) {
+    CableSpec cs;
+    cs.name = c.text("name", "cable_" + std::to_string(i));
+    if (cs.name.empty() || !names.insert(cs.name).second) c.fail("name", "\"" + cs.name + "\" is empty or given twice");
+    {
+      Section e = c.section("from", true);
+      cs.from = parse_cable_end(e);
+    }
+    {
+      Section e = c.section("to", true);
+      cs.to = parse_cable_end(e);
+    }
+    cs.segments = static_cast<int>(c.integer("segments", 1, 1, 1000000));
+    cs.material.diameter = c.number("diameter", cs.material.diameter);
+    cs.material.youngs_modulus = c.number("youngs_modulus", cs.material.youngs_modulus);
+    cs.material.density = c.number("density", cs.material.density);
+    try {
+      mechanics::validate(cs.material);
+    } catch (const errors::ParameterError& e) {
+      rethrow_in(c, e);
+    }
+    if (c.has("length") && c.has("prestrain")) c.fail("length", "give either length or prestrain, not both");
+    cs.length = c.number("length", 0);
+    if (c.has("length") && !(std::isfinite(cs.length) && cs.length > 0)) c.fail("length", "must be finite and > 0");
+    cs.prestrain = c.number("prestrain", 0);
+    if (!(cs.prestrain > -0.9 && cs.prestrain < 1)) c.fail("prestrain", "must be in (-0.9, 1), got " + std::to_string(cs.prestrain));
+    cables.push_back(cs);
+  });
+  return cables;
+}
+
 TimeSpec parse_time_section(Section& m, double damping_alpha) {
   TimeSpec t;
   t.end = m.required_number("end");
@@ -358,7 +427,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     sc.fold = top.raw("fold");
     if (!sc.fold.is_object()) top.fail("fold", "must be an object");
   }
-  sc.parts = parse_parts(top);
+  if (sc.mesh.shape != "none") sc.parts = parse_parts(top);  // no membrane: no material
   {
     Section m = top.section("membrane");
     sc.membrane = parse_membrane_section(m);
@@ -387,6 +456,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   }
   sc.point_masses = parse_point_masses(top);
   sc.body_forces = parse_body_forces(top);
+  sc.cables = parse_cables(top);
+  if (sc.mesh.shape == "none" && sc.cables.empty()) top.fail("cables", "mesh.shape \"none\" needs cables (there is nothing else to run)");
   {
     Section m = top.section("damping");
     sc.damping_alpha = m.number("alpha", 0);

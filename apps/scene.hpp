@@ -6,6 +6,7 @@
 #include "contact/params.hpp"
 #include "gas/integrators.hpp"
 #include "gas/network.hpp"
+#include "mechanics/cable.hpp"
 #include "mechanics/material.hpp"
 
 #include <nlohmann/json.hpp>
@@ -33,7 +34,7 @@ class SceneError : public std::runtime_error {
 };
 
 struct MeshSpec {
-  std::string shape;       // disc | capped_cylinder | sphere | tube | torus | reflector | file
+  std::string shape;       // disc | capped_cylinder | sphere | tube | torus | reflector | file | none (cables only)
   std::string file;        // shape "file": a triangle .msh (absolute; given relative to the scene)
   std::string preset;      // "" or "paper" (tube 5x6 open, torus 24x6, reflector 8 rings x 24)
   double radius = 0;       // [m] (disc, cylinder, sphere, tube)
@@ -124,6 +125,32 @@ struct BodyForceSpec {
   bool active(double t) const { return t >= start_time && t < end_time; }
 };
 
+// One end of a cable ("from", "to"): exactly one of
+//   {"node": i}           mesh node i;
+//   {"group": "name"}     the one node of a single-node group (the disc's "centre");
+//   {"point": [x, y, z]}  a free node the model adds at that reference point (cable ends giving
+//                         the same point share it: a junction);
+//   {"anchor": [x, y, z]} a fixed node the model adds there (a support in space).
+struct CableEndSpec {
+  enum class Kind { node, group, point, anchor } kind = Kind::node;
+  int node = -1;
+  std::string group;
+  std::array<double, 3> point{0, 0, 0};  // [m], reference = start position
+};
+
+// A tension-only cable (mechanics/cable.hpp) between two ends, in `segments` equal segments
+// (the model adds segments - 1 interior nodes on the straight line between the ends). Rest
+// length: `length` [m], or the reference chord / (1 + prestrain) (prestrain > 0 pre-tensions it
+// when straight, < 0 makes it slack).
+struct CableSpec {
+  std::string name;                 // "cable_<k>" unless given: node group of its nodes
+  CableEndSpec from, to;
+  int segments = 1;
+  mechanics::CableMaterial material;  // Kevlar defaults (an assumption: papers/cables.md)
+  double length = 0;                // rest length [m]; 0 = from the chord and the prestrain
+  double prestrain = 0;             // (chord - L) / L, in (-0.9, 1)
+};
+
 struct Scene {
   std::string file;  // path it was read from (for messages)
   nlohmann::json source;  // the scene as read: written to DIR/scene.json, so every run can be rerun
@@ -142,6 +169,7 @@ struct Scene {
   std::vector<HingeSpec> hinges;
   std::vector<PointMassSpec> point_masses;
   std::vector<BodyForceSpec> body_forces;  // "gravity" first, then "body_forces"
+  std::vector<CableSpec> cables;
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
   TimeSpec time;
@@ -167,6 +195,7 @@ contact::ContactParams parse_contact_section(Section& m);
 std::vector<HingeSpec> parse_drives_section(Section& d, bool has_gas);
 std::vector<PointMassSpec> parse_point_masses(Section& top);
 std::vector<BodyForceSpec> parse_body_forces(Section& top);
+std::vector<CableSpec> parse_cables(Section& top);
 TimeSpec parse_time_section(Section& m, double damping_alpha);
 OutputSpec parse_output_section(Section& m, double end_time);
 

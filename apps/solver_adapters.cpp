@@ -9,6 +9,7 @@
 #include "fem_reference/pressure_load.hpp"
 #include "springmass/simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -18,16 +19,39 @@ namespace {
 
 using CellFields = geometry::MembraneCellFields;  // the same fields for every solver
 
+// What the model adds to either serial solver's own membrane: the point masses, the cables'
+// lumped masses (mechanics/cable.hpp Eq C4) and their forces (as elastic forces: their energy is
+// strain energy), and the held dofs. One path for both solvers.
+template <class Solver>
+void attach_model(const Model& m, Solver& solver) {
+  for (const auto& [node, mass] : m.point_masses) solver.add_node_mass(node, mass);
+  if (!m.cables.empty()) {
+    std::vector<double> cable_mass(m.mesh.num_nodes(), 0.0);
+    m.cables.add_lumped_masses(cable_mass);
+    for (int i = 0; i < m.mesh.num_nodes(); ++i)
+      if (cable_mass[i] > 0) solver.add_node_mass(i, cable_mass[i]);
+    const mechanics::CableNetwork* cables = &m.cables;
+    solver.set_elastic_forces([cables](const double* x, double* f) { return cables->add_forces(x, f); });
+  }
+  for (const auto& d : m.fixed_dofs) solver.fix_dof(d[0], d[1]);
+}
+
+// The stable bound of a solver's membrane and the cables together: each element's bound with its
+// own share of the lumped mass is independent of the others (papers/derivations.md §3), so the
+// bound of the whole is the smaller one (papers/cables.md, Eq C5).
+double with_cables(const Model& m, double membrane_bound) { return std::min(membrane_bound, m.cables.stable_time_step()); }
+
 class SpringmassAdapter final : public SolverAdapter {
  public:
   explicit SpringmassAdapter(const Model& m)
       // The bound at the start state: a folded start has strained fold zones (stiffer than at rest).
       : SolverAdapter(m),
-        bound_(springmass::stable_time_step(m.mesh, m.membrane, m.initial_positions)),
+        bound_(with_cables(m, springmass::stable_time_step(m.mesh, m.membrane, m.initial_positions))),
         sim_(m.mesh, m.initial_positions, m.membrane,
-             time_step(m, bound_, "element eigenvalue bound of this mesh"), m.scene.damping_alpha) {
-    for (const auto& [node, mass] : m.point_masses) sim_.add_node_mass(node, mass);
-    for (const auto& d : m.fixed_dofs) sim_.fix_dof(d[0], d[1]);
+             time_step(m, bound_, m.cables.empty() ? "element eigenvalue bound of this mesh"
+                                                   : "element eigenvalue bound of this mesh and its cables"),
+             m.scene.damping_alpha) {
+    attach_model(m, sim_);
     for (const LoadRegion& load : m.loads) {
       springmass::PressureRegion r;
       r.name = load.name;
@@ -72,10 +96,11 @@ class FemAdapter final : public SolverAdapter {
   explicit FemAdapter(const Model& m)
       : SolverAdapter(m), fe_(checked_model(m)),
         solver_(fe_, m.initial_flat(),
-                time_step(m, fe_.stable_time_step(), "FE element eigenvalue bound with the row-sum mass"),
+                time_step(m, with_cables(m, fe_.stable_time_step()),
+                          m.cables.empty() ? "FE element eigenvalue bound with the row-sum mass"
+                                           : "FE element eigenvalue bound with the row-sum mass, and the cables'"),
                 m.scene.damping_alpha) {
-    for (const auto& [node, mass] : m.point_masses) solver_.add_node_mass(node, mass);
-    for (const auto& d : m.fixed_dofs) solver_.fix_dof(d[0], d[1]);
+    attach_model(m, solver_);
     loads_.reserve(m.loads.size());
     for (const LoadRegion& load : m.loads) {
       loads_.push_back(std::make_unique<fem_reference::PressureLoad>(load.surface));
@@ -84,7 +109,7 @@ class FemAdapter final : public SolverAdapter {
   }
   std::string name() const override { return "fem"; }
   double dt() const override { return solver_.dt(); }
-  double stable_bound() const override { return fe_.stable_time_step(); }
+  double stable_bound() const override { return with_cables(model_, fe_.stable_time_step()); }
   const std::vector<double>& node_masses() const override { return solver_.masses(); }
   void set_extra_forces(ExtraForces fn) override { solver_.set_extra_forces(std::move(fn)); }
   void set_gauge_pressure(int load, double p) override { solver_.set_gauge_pressure(load, p); }
@@ -113,6 +138,8 @@ class FemAdapter final : public SolverAdapter {
 
  private:
   static fem_reference::MembraneFE checked_model(const Model& m) {
+    if (m.mesh.num_triangles() == 0)
+      throw SceneError(m.scene.file, "mesh.shape", "--solver fem needs a membrane (a scene of cables alone runs with springmass)");
     if (m.membrane.strain != mechanics::StrainMeasure::green)
       throw SceneError(m.scene.file, "membrane.strain", "--solver fem is the StVK (Green strain) membrane: use \"green\"");
     return fem_reference::MembraneFE(m.mesh, m.membrane);

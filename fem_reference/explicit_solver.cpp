@@ -42,7 +42,7 @@ void ExplicitSolver::step(const std::function<void(const mechanics::StepView&)>*
   }
   cd_.update_velocities(static_cast<bool>(extra_));
   if (observer) {
-    cd_.energy().strain = model_.strain_energy(x);
+    cd_.energy().strain = model_.strain_energy(x) + cd_.elastic_energy();
     (*observer)(cd_.view());
   }
   cd_.update_positions();

@@ -157,10 +157,14 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
                                     " has node index " + std::to_string(v) + " out of range");
       used[v] = true;
     }
-  for (int i = 0; i < n; ++i)
+  // Nodes used by no triangle may follow every used one (the cable nodes a model adds,
+  // apps/model.hpp): they are in x, f and the masses (0 here) but not in the triangulation.
+  int n_used = n;
+  while (n_used > 0 && !used[n_used - 1]) --n_used;
+  for (int i = 0; i < n_used; ++i)
     if (!used[i])
       throw std::invalid_argument("MembraneFE: node " + std::to_string(i) +
-                                  " is used by no triangle");
+                                  " is used by no triangle (only nodes after every used one may be)");
   d.n_nodes = n;
   d.model = model;
   for (int k = 0; k < model.num_parts(); ++k) {
@@ -170,8 +174,8 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
   d.wrinkling = model.wrinkling;
 
   try {
-    std::vector<dealii::Point<spacedim>> vertices(n);
-    for (int i = 0; i < n; ++i)
+    std::vector<dealii::Point<spacedim>> vertices(n_used);
+    for (int i = 0; i < n_used; ++i)
       vertices[i] = dealii::Point<spacedim>(mesh.positions[i][0], mesh.positions[i][1],
                                             mesh.positions[i][2]);
     std::vector<dealii::CellData<dim>> cell_data(mesh.num_triangles(), dealii::CellData<dim>(3));

@@ -41,7 +41,8 @@ using ElementMatrixSink = std::function<void(const std::array<int, 3>& nodes, co
 class MembraneFE {
  public:
   // Throws std::invalid_argument for an invalid material (mechanics::validate), a mesh without
-  // triangles, an out-of-range node index, a node used by no triangle or a degenerate triangle;
+  // triangles, an out-of-range node index, a node used by no triangle before a used one (nodes
+  // after every used one are allowed: cable nodes, with mass 0 here) or a degenerate triangle;
   // std::runtime_error if deal.II rejects the mesh (message includes deal.II's report).
   MembraneFE(const geometry::Mesh& reference, const mechanics::Material& material,
              mechanics::Wrinkling wrinkling = mechanics::Wrinkling::none);
@@ -88,7 +89,7 @@ class MembraneFE {
   int num_nodes() const;
   int num_cells() const;
   // Global DoF g of the DoFHandler -> flat index 3*node + component into x and f (n_dofs =
-  // 3*#nodes entries, a permutation of 0 .. 3*#nodes-1).
+  // 3*#used nodes entries, a permutation of 0 .. 3*#used nodes-1; the unused trailing nodes have no DoF).
   const std::vector<int>& dof_to_flat_index() const;
 
  private:

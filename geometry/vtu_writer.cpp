@@ -112,13 +112,22 @@ void write_pvtu(const std::string& path, const std::vector<std::string>& pieces,
 void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
                const std::vector<std::array<int, 3>>& triangles,
                const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields) {
-  const std::size_t np = positions.size(), nc = triangles.size();
-  for (std::size_t t = 0; t < nc; ++t)
-    for (int v : triangles[t])
-      if (v < 0 || static_cast<std::size_t>(v) >= np)
-        throw std::invalid_argument("write_vtu(" + path + "): triangle " + std::to_string(t) +
-                                    " refers to node " + std::to_string(v) + " of " +
-                                    std::to_string(np));
+  write_vtu(path, positions, triangles, {}, point_fields, cell_fields);
+}
+
+void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
+               const std::vector<std::array<int, 3>>& triangles, const std::vector<std::array<int, 2>>& lines,
+               const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields) {
+  const std::size_t np = positions.size(), nt = triangles.size(), nc = nt + lines.size();
+  auto check_node = [&](const char* what, std::size_t k, int v) {
+    if (v < 0 || static_cast<std::size_t>(v) >= np)
+      throw std::invalid_argument("write_vtu(" + path + "): " + what + " " + std::to_string(k) +
+                                  " refers to node " + std::to_string(v) + " of " + std::to_string(np));
+  };
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int v : triangles[t]) check_node("triangle", t, v);
+  for (std::size_t k = 0; k < lines.size(); ++k)
+    for (int v : lines[k]) check_node("line", k, v);
   for (const auto& f : point_fields) check_field(f, np, "point");
   for (const auto& f : cell_fields) check_field(f, nc, "cell");
 
@@ -141,12 +150,15 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
   out << "        </DataArray>\n      </Points>\n      <Cells>\n"
       << "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
   for (const auto& t : triangles) out << "          " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+  for (const auto& l : lines) out << "          " << l[0] << ' ' << l[1] << '\n';
   out << "        </DataArray>\n"
       << "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t t = 0; t < nc; ++t) out << "          " << 3 * (t + 1) << '\n';
+  for (std::size_t t = 0; t < nt; ++t) out << "          " << 3 * (t + 1) << '\n';
+  for (std::size_t k = 0; k < lines.size(); ++k) out << "          " << 3 * nt + 2 * (k + 1) << '\n';
   out << "        </DataArray>\n"
       << "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (std::size_t t = 0; t < nc; ++t) out << "          5\n";
+  for (std::size_t t = 0; t < nt; ++t) out << "          5\n";
+  for (std::size_t k = 0; k < lines.size(); ++k) out << "          3\n";
   out << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   write_atomically(path, out.str(), "write_vtu");
 }

@@ -30,6 +30,11 @@ struct VtuField {
 void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
                const std::vector<std::array<int, 3>>& triangles,
                const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields);
+// The same with line cells (VTK_LINE = 3, e.g. cable segments) after the triangles: the cell
+// fields then have #triangles + #lines entries, triangles first.
+void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
+               const std::vector<std::array<int, 3>>& triangles, const std::vector<std::array<int, 2>>& lines,
+               const std::vector<VtuField>& point_fields, const std::vector<VtuField>& cell_fields);
 
 // The parallel record (.pvtu) of pieces written by write_vtu: the field names and component
 // counts of the pieces (values unused), the piece files relative to the .pvtu.

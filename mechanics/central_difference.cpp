@@ -71,7 +71,19 @@ void CentralDifference::set_body_force(std::vector<double> f) {
   f_body_ = std::move(f);
 }
 
+void CentralDifference::set_elastic_forces(ElasticForces fn) {
+  if (started_) throw std::logic_error("set_elastic_forces: the run has started");
+  energy_.initial_strain -= elastic_energy_;
+  energy_.strain -= elastic_energy_;
+  elastic_ = std::move(fn);
+  std::vector<double> scratch(x_.size(), 0.0);
+  elastic_energy_ = elastic_ ? elastic_(x_.data(), scratch.data()) : 0.0;
+  energy_.initial_strain += elastic_energy_;
+  energy_.strain += elastic_energy_;
+}
+
 void CentralDifference::update_velocities(bool use_extra) {
+  if (elastic_) elastic_energy_ = elastic_(x_.data(), f_int_.data());
   for (std::size_t i = 0; i < f_body_.size(); ++i) f_ext_[i] += f_body_[i];
   const bool start = !started_ || restart_, first = !started_;
   StepSums s = central_difference_velocities(

@@ -135,6 +135,14 @@ class CentralDifference {
   // step in the extra forces (contact_work), so that the energy book stays an identity.
   using VelocityFilter = std::function<void(const double* x, double* v, double dt)>;
   void set_velocity_filter(VelocityFilter filter) { filter_ = std::move(filter); }
+  // Elastic forces beside the solver's own (the cables, mechanics/cable.hpp): fn(x, f) adds its
+  // forces at x to f (#nodes*3 [N]) and returns its strain energy [J]. They are added to f_int
+  // at every step, so that their energy is strain energy of the book (elastic_energy() at x_n,
+  // which the solver adds to EnergyBook::strain); set before the first step: the energy at x_0
+  // joins the initial strain energy.
+  using ElasticForces = std::function<double(const double* x, double* f)>;
+  void set_elastic_forces(ElasticForces fn);
+  double elastic_energy() const { return elastic_energy_; }  // [J] at x_n of the last force evaluation
   // Kinetic damping (dynamic relaxation): the next step starts again from rest at x_n, with the
   // start of the corrected Eq 12 (all velocities set to zero first).
   void restart_from_rest() { restart_ = true; }
@@ -179,6 +187,8 @@ class CentralDifference {
   std::vector<double> x_, v_old_, v_new_, f_int_, f_ext_, f_extra_;
   std::vector<double> f_body_;    // #nodes*3 or empty
   VelocityFilter filter_;
+  ElasticForces elastic_;
+  double elastic_energy_ = 0;
   std::vector<double> v_unfiltered_;  // v_{n+1/2} before the filter
   double dt_, alpha_;
   double time_ = 0;

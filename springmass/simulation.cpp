@@ -62,7 +62,7 @@ void Simulation::step(const std::function<void(const StepView&)>* observer) {
   compute_forces();
   cd_.update_velocities(static_cast<bool>(extra_));
   if (observer) {
-    cd_.energy().strain = membrane_.strain_energy(cd_.positions().data());
+    cd_.energy().strain = membrane_.strain_energy(cd_.positions().data()) + cd_.elastic_energy();
     (*observer)(cd_.view());
   }
   cd_.update_positions();

@@ -40,6 +40,9 @@ class Simulation {
   void set_body_force(std::vector<double> f) { cd_.set_body_force(std::move(f)); }
   // mechanics::CentralDifference::set_velocity_filter (the contact model's continuous-collision filter).
   void set_velocity_filter(mechanics::CentralDifference::VelocityFilter fn) { cd_.set_velocity_filter(std::move(fn)); }
+  // Elastic forces beside the membrane's (the cables): mechanics::CentralDifference::set_elastic_forces;
+  // their energy is booked as strain energy.
+  void set_elastic_forces(mechanics::CentralDifference::ElasticForces fn) { cd_.set_elastic_forces(std::move(fn)); }
   int add_pressure_region(PressureRegion region);
   void set_gauge_pressure(int region, double p) { regions_[region].gauge_pressure = p; }
   const PressureRegion& pressure_region(int region) const { return regions_[region]; }

@@ -24,7 +24,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/verification/registe
      CONTENT "${registered_cases}" @ONLY)
 # Helpers shared by several cases live in support/ (support/README.md); a case folder holds only
 # that case's code and data.
-add_library(verification STATIC runner.cpp cases.cpp exact/hencky.cpp exact/hencky_summary.cpp
+add_library(verification STATIC runner.cpp cases.cpp exact/elastic_catenary.cpp exact/hencky.cpp exact/hencky_summary.cpp
                                 support/cantilever.cpp support/contact_scene.cpp support/cylinder_case.cpp support/deployment.cpp
                                 support/fem_support.cpp support/hencky_case.cpp ${case_sources})
 target_include_directories(verification PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -277,4 +277,101 @@ BOOST_AUTO_TEST_CASE(a_push_on_an_element_group_of_a_msh_file) {
   BOOST_TEST(key_of_error("[0, 0, 100]", "[0, 100]") == "body_forces[0].acceleration");
 }
 
+// Cables (mechanics/cable.hpp) in the model: a clamped disc under pressure tied at its centre to
+// an anchor below by a cable of 4 segments. The model adds the 3 interior nodes and the anchor
+// (held) after the membrane's nodes, the cable's node group, masses rho A L / 2 per segment end
+// in both solvers, and the cable's bound in the stable step; both solvers relax to the same
+// steady state (the Green edge springs and the P1 StVK membrane are one discrete model, and the
+// cable code is the same), with the cable's energy in the book.
+const char* tied_disc = R"({
+  "mesh": {"shape": "disc", "radius": 0.1, "edge_length": 0.03},
+  "material": {"youngs_modulus": 1.08e8, "poisson_ratio": 0.3, "density": 910, "thickness": 1.04e-4},
+  "pressure": {"gauge": 1000.0, "ramp_time": 0.01},
+  "boundary": {"fixed": [{"group": "rim", "components": "xyz"}]},
+  "cables": [{"name": "tie", "from": {"group": "centre"}, "to": {"anchor": [0, 0, -0.1]}, "segments": 4,
+              "diameter": 1e-3, "youngs_modulus": 1e8, "density": 1440}],
+  "damping": {"alpha": 300},
+  "time": {"end": 0.3, "steady_tolerance": 1e-9},
+  "output": {"vtu": false}
+})";
+
+BOOST_AUTO_TEST_CASE(a_cable_adds_nodes_masses_and_its_bound) {
+  const ia::Model m = ia::assemble_model(ia::parse_scene(tied_disc, "t.json"));
+  const int n0 = m.membrane_nodes;
+  BOOST_TEST(m.mesh.num_nodes() == n0 + 4);  // 3 interior + the anchor
+  BOOST_REQUIRE(m.cable_info.size() == 1u);
+  const ia::CableInfo& c = m.cable_info[0];
+  BOOST_TEST(c.nodes.size() == 5u);
+  BOOST_TEST(c.nodes.front() == m.mesh.node_groups.at("centre").front());
+  BOOST_TEST(c.rest_length == 0.1, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(m.mesh.node_groups.at("tie").size() == 5u);
+  const int anchor = c.nodes.back();
+  BOOST_TEST(m.fully_held[anchor] == 1);
+  BOOST_TEST(m.mesh.positions[c.nodes[2]].z() == -0.05, boost::test_tools::tolerance(1e-12));
+  const mechanics::CableMaterial k{1e-3, 1e8, 1440};
+  for (const std::string solver : {"springmass", "fem"}) {
+    BOOST_TEST_CONTEXT(solver) {
+      const auto a = ia::make_adapter(m, solver);
+      // an interior node has two half segments, the centre its membrane mass plus one
+      BOOST_TEST(a->node_masses()[c.nodes[1]] == k.mass_per_length() * 0.025, boost::test_tools::tolerance(1e-12));
+      BOOST_TEST(a->stable_bound() <= 0.025 / k.wave_speed() * (1 + 1e-12));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(both_solvers_relax_a_cable_tied_disc_to_one_state) {
+  const ia::Model m = ia::assemble_model(ia::parse_scene(tied_disc, "t.json"));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "inflate_test_cable_disc";
+  ia::RunOptions quiet;
+  quiet.quiet = true;
+  const ia::RunResult sm = ia::run_solver(m, "springmass", (dir / "springmass").string(), quiet);
+  const ia::RunResult fe = ia::run_solver(m, "fem", (dir / "fem").string(), quiet);
+  BOOST_REQUIRE(sm.status == "steady");
+  BOOST_REQUIRE(fe.status == "steady");
+  const int centre = m.cable_info[0].nodes.front();
+  const double w_sm = sm.final_positions[3 * centre + 2], w_fe = fe.final_positions[3 * centre + 2];
+  BOOST_TEST(w_sm > 1e-3);  // the pressure lifts the centre, the cable holds it back
+  BOOST_TEST(std::abs(w_sm - w_fe) < 1e-5 * w_sm);
+  double dmax = 0;
+  for (std::size_t i = 0; i < sm.final_positions.size(); ++i) dmax = std::max(dmax, std::abs(sm.final_positions[i] - fe.final_positions[i]));
+  BOOST_TEST(dmax < 1e-5 * w_sm);
+  const double t_sm = sm.summary.at("cable_max_tension").get<double>(), t_fe = fe.summary.at("cable_max_tension").get<double>();
+  BOOST_TEST(t_sm > 1.0);
+  BOOST_TEST(std::abs(t_sm - t_fe) < 1e-4 * t_sm);
+  // the cable's strain energy is booked: the balance closes in both
+  for (const ia::RunResult* r : {&sm, &fe}) {
+    BOOST_TEST(r->summary.at("energy_balance_error_rel").get<double>() < 1e-3);
+    BOOST_TEST(r->summary.at("cable_strain_energy").get<double>() > 0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(cable_errors_name_the_key) {
+  BOOST_TEST(error_of(replaced(tied_disc, R"({"group": "centre"})", R"({"group": "rim"})"))
+                 .rfind("s.json: cables[0].from.group: \"rim\" is not a node group of one node", 0) == 0);
+  BOOST_TEST(error_of(replaced(tied_disc, R"({"group": "centre"})", R"({"group": "centre", "node": 0})")) ==
+             "s.json: cables[0].from: must give exactly one of node, group, point, anchor");
+  BOOST_TEST(error_of(replaced(tied_disc, R"({"group": "centre"})", R"({"node": 100000})")).rfind("s.json: cables[0].from.node: 100000 is not a mesh node", 0) == 0);
+  BOOST_TEST(error_of(replaced(tied_disc, R"("segments": 4)", R"("segments": 0)")).rfind("s.json: cables[0].segments: must be a whole number in [1,", 0) == 0);
+  BOOST_TEST(error_of(replaced(tied_disc, R"("segments": 4)", R"("segments": 4, "length": 1, "prestrain": 0.1)")) ==
+             "s.json: cables[0].length: give either length or prestrain, not both");
+  BOOST_TEST(error_of(replaced(tied_disc, R"("diameter": 1e-3)", R"("diameter": -1e-3)")).rfind("s.json: cables[0].diameter: must be finite and > 0", 0) == 0);
+  BOOST_TEST(error_of(replaced(tied_disc, R"("segments": 4)", R"("segments": 4, "sag": 1)")) == "s.json: cables[0].sag: unknown key");
+  BOOST_TEST(error_of(replaced(tied_disc, R"("name": "tie")", R"("name": "rim")")) == "s.json: cables[0].name: \"rim\" is already a node group of the mesh");
+  BOOST_TEST(error_of(replaced(tied_disc, R"({"anchor": [0, 0, -0.1]})", R"({"group": "centre"})")) == "s.json: cables[0].to: is the same node as from");
+  // a scene of cables alone runs with springmass; the FE solver needs a membrane
+  const std::string alone = R"({"mesh": {"shape": "none"}, "gravity": [0, 0, -9.81],
+    "cables": [{"from": {"anchor": [0, 0, 0]}, "to": {"anchor": [1, 0, 0]}, "segments": 4, "prestrain": -0.1}],
+    "time": {"end": 0.01}, "output": {"vtu": false}})";
+  const ia::Model m = ia::assemble_model(ia::parse_scene(alone, "c.json"));
+  BOOST_TEST(m.mesh.num_nodes() == 5);
+  BOOST_TEST(m.cable_info.at(0).rest_length == 1 / 0.9, boost::test_tools::tolerance(1e-12));
+  try {
+    ia::make_adapter(m, "fem");
+    BOOST_ERROR("fem ran a scene without a membrane");
+  } catch (const ia::SceneError& e) {
+    BOOST_TEST(e.key() == "mesh.shape");
+  }
+  BOOST_TEST(error_of(replaced(alone, R"("cables": [)", R"("cable": [], "cables": [)")) == "s.json: cable: unknown key");
+}
+
 BOOST_AUTO_TEST_SUITE_END()
