@@ -193,8 +193,30 @@ import json; s = json.load(open('$work/out_fem/summary.json')); assert s['solver
 rc=$?
 if [ $rc -eq 2 ] && grep -q "fem_gas.json: drives.hinges\[0\].couple: " "$work/fem_gas.err" && [ ! -e "$work/out_fem_gas" ]; then ok; else bad "hinge with a bad couple: rc=$rc $(cat "$work/fem_gas.err")"; fi
 
+# Cables (scenes/cable_tied_disc.json): the run writes the cable columns and summary keys, the
+# .vtu carries the segments as line cells with cable_tension (read by meshio); a bad cable key is
+# refused with exit 2 naming it, before any output exists.
+"$INFLATE" run "$here/../../scenes/cable_tied_disc.json" -o "$work/out_cable" --quiet 2>"$work/cable.err"
+rc=$?
+if [ $rc -eq 0 ] && head -1 "$work/out_cable/history.csv" | grep -q "cable_strain_energy,cable_max_tension,tension_max_tie" && "$PYTHON" -c "
+import json, meshio
+s = json.load(open('$work/out_cable/summary.json'))
+assert s['complete'] is True and s['cables'] == ['tie'] and s['cable_segments'] == 4 and s['cable_max_tension'] > 1, s
+m = meshio.read('$work/out_cable/states/state_0001.vtu')
+lines = [c for c in m.cells if c.type == 'line']
+assert len(lines) == 1 and len(lines[0].data) == 4, m.cells
+k = [c.type for c in m.cells].index('line')
+assert (m.cell_data['cable_tension'][k] >= 0).all() and (m.cell_data['cable_tension'][1 - k] == 0).all()
+"; then ok; else bad "cable scene: rc=$rc $(cat "$work/cable.err")"; fi
+"$PYTHON" "$here/make_bad_scene.py" "$here/../../scenes/cable_tied_disc.json" "$work/cable_bad.json" \
+  's["cables"][0]["to"] = {"anchor": [0, 0]}'
+"$INFLATE" run "$work/cable_bad.json" -o "$work/out_cable_bad" --quiet 2>"$work/cable_bad.err"
+rc=$?
+if [ $rc -eq 2 ] && grep -q "cable_bad.json: cables\[0\].to.anchor: must be an array of 3 numbers" "$work/cable_bad.err" && [ ! -e "$work/out_cable_bad" ]; then ok; else bad "bad cable end: rc=$rc $(cat "$work/cable_bad.err")"; fi
+
 # The distributed FE worker (INFLATE_FEM_MPI) without mpirun: one rank (MPI singleton), the
-# parallel output record; a gas scene is refused with exit 2 naming gas, before any output.
+# parallel output record; a gas scene is refused with exit 2 naming gas, before any output; so is
+# a scene with cables (naming cables).
 if [ -n "${INFLATE_FEM_MPI:-}" ]; then
   "$INFLATE_FEM_MPI" "$here/scenes/base.json" -o "$work/out_mpi" --quiet 2>"$work/mpi.err"
   rc=$?
@@ -205,6 +227,9 @@ import json; s = json.load(open('$work/out_mpi/summary.json')); assert s['solver
   "$INFLATE_FEM_MPI" "$here/../../scenes/one_fold_tube.json" -o "$work/out_mpi_gas" --quiet 2>"$work/mpi_gas.err"
   rc=$?
   if [ $rc -eq 2 ] && grep -q "one_fold_tube.json: gas: " "$work/mpi_gas.err" && [ ! -e "$work/out_mpi_gas" ]; then ok; else bad "inflate_fem_mpi with a gas scene: rc=$rc $(cat "$work/mpi_gas.err")"; fi
+  "$INFLATE_FEM_MPI" "$here/../../scenes/cable_tied_disc.json" -o "$work/out_mpi_cable" --quiet 2>"$work/mpi_cable.err"
+  rc=$?
+  if [ $rc -eq 2 ] && grep -q "cable_tied_disc.json: cables: " "$work/mpi_cable.err" && [ ! -e "$work/out_mpi_cable" ]; then ok; else bad "inflate_fem_mpi with cables: rc=$rc $(cat "$work/mpi_cable.err")"; fi
   if "$INFLATE_FEM_MPI" --help >/dev/null; then ok; else bad "inflate_fem_mpi --help"; fi
 fi
 

@@ -124,6 +124,30 @@ BOOST_AUTO_TEST_CASE(vtu_structure_and_values) {
   }
 }
 
+// Line cells (cable segments) after the triangles: VTK_LINE = 3, offsets continuing the
+// triangles', cell fields over both; a line to a missing node or a field sized for the triangles
+// alone is refused.
+BOOST_AUTO_TEST_CASE(vtu_line_cells) {
+  geometry_test::TempDir dir("vtu_lines");
+  Mesh m = geometry::make_structured_rectangle(0.3, 0.1, 2, 1);  // 6 nodes, 4 triangles
+  m.positions.push_back({0.15, 0.05, -0.2});                     // node 6: on no triangle
+  const std::vector<std::array<int, 2>> lines = {{4, 6}, {6, 0}};
+  const VtuField tension{"cable_tension", 1, {0, 0, 0, 0, 2.5, 3.5}};
+  const std::string path = dir.file("lines.vtu");
+  geometry::write_vtu(path, m.positions, m.triangles, lines, {}, {tension});
+  const std::string xml = geometry_test::read_text(path);
+  BOOST_TEST(xml.find("<Piece NumberOfPoints=\"7\" NumberOfCells=\"6\">") != std::string::npos);
+  BOOST_TEST((data_array(xml, "offsets") == std::vector<std::string>{"3", "6", "9", "12", "14", "16"}));
+  BOOST_TEST((data_array(xml, "types") == std::vector<std::string>{"5", "5", "5", "5", "3", "3"}));
+  const auto conn = data_array(xml, "connectivity");
+  BOOST_REQUIRE(conn.size() == 16u);
+  BOOST_TEST((std::vector<std::string>(conn.begin() + 12, conn.end()) == std::vector<std::string>{"4", "6", "6", "0"}));
+  BOOST_TEST((as_doubles(data_array(xml, "cable_tension")) == tension.values));
+  BOOST_CHECK_THROW(geometry::write_vtu(dir.file("b.vtu"), m.positions, m.triangles, {{0, 7}}, {}, {}), std::invalid_argument);
+  BOOST_CHECK_THROW(geometry::write_vtu(dir.file("c.vtu"), m.positions, m.triangles, lines, {}, {{"short", 1, {0, 0, 0, 0}}}),
+                    std::invalid_argument);
+}
+
 BOOST_AUTO_TEST_CASE(vtu_errors) {
   geometry_test::TempDir dir("vtu_errors");
   const Mesh m = geometry::make_structured_rectangle(1.0, 1.0, 1, 1);
