@@ -95,6 +95,19 @@ void check_mesh_size(const MeshSpec& spec, const std::string& file, const WorkLi
                                     "; use a larger edge_length, or pass --allow-large to try anyway");
 }
 
+void check_cable_size(const std::vector<CableSpec>& cables, const std::string& file, const WorkLimits& limits) {
+  double segments = 0;
+  for (const CableSpec& c : cables) segments += c.segments;
+  // a node and a segment: positions, velocities, forces, masses, the segment, output rows
+  const double memory = 200e6 + 1e3 * segments;
+  const std::string what = g3(segments) + " cable segments (~" + gigabytes(memory) + " of memory)";
+  if (!(segments <= WorkLimits::hard_max_triangles))
+    throw SceneError(file, "cables", what + ": above the " + g3(WorkLimits::hard_max_triangles) + " nodes the numbering holds");
+  if (!limits.allow_large && memory > WorkLimits::memory_bytes())
+    throw SceneError(file, "cables", what + ": more than this machine's " + gigabytes(WorkLimits::memory_bytes()) +
+                                         "; use fewer segments, or pass --allow-large to try anyway");
+}
+
 double step_count(double end, double dt) { return std::max(0.0, std::ceil(end / dt - 1e-9)); }
 
 void check_steps(double steps, const std::string& file, const std::string& key, const std::string& how,

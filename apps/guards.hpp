@@ -40,6 +40,9 @@ MeshEstimate estimate_mesh(const MeshSpec& spec);
 
 // Throws SceneError(file, "mesh.edge_length" or "mesh", ...) for a mesh above the limits.
 void check_mesh_size(const MeshSpec& spec, const std::string& file, const WorkLimits& limits);
+// Throws SceneError(file, "cables", ...) if the cables' segments (each adds a node) exceed the
+// int numbering (1e9, never lifted) or, without allow_large, the memory (~1 KB per segment).
+void check_cable_size(const std::vector<CableSpec>& cables, const std::string& file, const WorkLimits& limits);
 
 // ceil(end / dt) in double (1e-9 of a step absorbs the round-off of end = k dt): the number of
 // steps after the first of a run of duration end [s] at step dt [s].

@@ -340,6 +340,7 @@ std::vector<double> Model::initial_flat() const { return geometry::flat_position
 // The table of contents of a model: mesh and fold, parts, loads, supports and masses, drives, contact.
 Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   check_mesh_size(scene.mesh, scene.file, limits);
+  check_cable_size(scene.cables, scene.file, limits);
   check_step_estimate(scene, limits);
   Model m;
   m.scene = scene;

@@ -372,6 +372,12 @@ BOOST_AUTO_TEST_CASE(cable_errors_name_the_key) {
     BOOST_TEST(e.key() == "mesh.shape");
   }
   BOOST_TEST(error_of(replaced(alone, R"("cables": [)", R"("cable": [], "cables": [)")) == "s.json: cable: unknown key");
+  // 1001 cables of 10^6 segments: more nodes than the int numbering holds, refused before any work
+  nlohmann::json many = nlohmann::json::parse(alone);
+  for (int k = 0; k < 1001; ++k)
+    many["cables"][k] = {{"from", {{"anchor", {0, 0, k}}}}, {"to", {{"anchor", {1, 0, k}}}}, {"segments", 1000000}};
+  const std::string e = error_of(many.dump());
+  BOOST_TEST(e.rfind("s.json: cables: 1e+09 cable segments", 0) == 0, e);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
