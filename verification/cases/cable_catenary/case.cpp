@@ -151,14 +151,16 @@ CaseResult cable_catenary_case(const CaseContext& ctx) {
   const Level& fine = levels.back();
   // The energy balance is an identity of central differences for linear forces only; here the
   // slack start snaps segments taut (a kink in the force), so the balance error is the scheme's and
-  // shrinks with the step: the finest level is run again at a third of the step. The cable stores
+  // shrinks with the step: the finest level is run again at a third of the step. (The scene's
+  // dt_safety is 0.7: at 0.9 the snap of the 512-segment chain gains 10 % and trips the
+  // divergence guard; papers/cables.md §4.) The cable stores
   // 2.3 % of the work done by gravity at rest (0.40 J of 16.9 J): a cable energy missing from the
   // book would be an error of 2.3e-2; 1e-3 allows 2x the worst measured (4.6e-4, 4 segments).
   double balance_third = 1;
   {
     nlohmann::json cables = base.source.at("cables");
     cables[0]["segments"] = fine.segments;
-    const ia::Model m = ia::assemble_model(ia::patched(base, {{"cables", cables}, {"time", {{"dt_safety", 0.3}}}}));
+    const ia::Model m = ia::assemble_model(ia::patched(base, {{"cables", cables}, {"time", {{"dt_safety", base.time.dt_safety / 3}}}}));
     ia::RunOptions opt;
     opt.quiet = true;
     const ia::RunResult res = ia::run_solver(m, "springmass", ctx.out_dir + "/segments_" + std::to_string(fine.segments) + "_dt_third", opt);
@@ -166,10 +168,10 @@ CaseResult cable_catenary_case(const CaseContext& ctx) {
     r.data["cable_strain_energy_over_external_work_finest"] =
         res.summary.value("cable_strain_energy", 0.0) / res.summary.value("external_work", 1.0);
   }
-  r.data["energy_balance_finest_dt_safety_0.9"] = fine.balance;
-  r.data["energy_balance_finest_dt_safety_0.3"] = balance_third;
+  r.data["energy_balance_finest"] = fine.balance;
+  r.data["energy_balance_finest_third_of_the_step"] = balance_third;
   if (!ctx.quiet)
-    std::cerr << "  energy balance at the finest level: " << fine.balance << " (dt_safety 0.9), " << balance_third << " (0.3)\n";
+    std::cerr << "  energy balance at the finest level: " << fine.balance << " (dt), " << balance_third << " (dt/3)\n";
   r.at_least("levels relaxed to steady", steady, static_cast<double>(levels.size()));
   r.at_most("max energy-balance error (relative) over the levels", worst_balance, 1e-3);
   r.at_most("energy-balance error at dt/3 over that at dt, finest level (the scheme's error shrinks)", balance_third / fine.balance, 0.5);
