@@ -29,10 +29,14 @@ HingeSet build_hinges(const Model& run, const double* x0, const std::vector<doub
   std::vector<double> folds;
   for (const HingeSpec& h : sc.hinges) folds.push_back(h.fold_z);
   std::sort(folds.begin(), folds.end());
+  // The tube's own nodes (not the cables'): rings and links are found among them.
+  const int n_wall = run.num_membrane_nodes();
+  geometry::Mesh wall;
+  wall.positions.assign(run.mesh.positions.begin(), run.mesh.positions.begin() + n_wall);
   for (const HingeSpec& h : sc.hinges) {
     const double scale = h.link_length > 0 ? h.link_length : std::min(h.fold_z, sc.mesh.length - h.fold_z);
     auto ring = [&](double z) {
-      return mechanics::tube_ring_nodes(run.mesh, std::clamp(z, 0.0, sc.mesh.length), 0.99 * sc.mesh.radius, 1e-9);
+      return mechanics::tube_ring_nodes(wall, std::clamp(z, 0.0, sc.mesh.length), 0.99 * sc.mesh.radius, 1e-9);
     };
     mechanics::HingeRings rings{ring(h.fold_z - h.near_fraction * scale), ring(h.fold_z - h.far_fraction * scale),
                                  ring(h.fold_z + h.near_fraction * scale), ring(h.fold_z + h.far_fraction * scale)};
@@ -63,7 +67,7 @@ HingeSet build_hinges(const Model& run, const double* x0, const std::vector<doub
       // flattened fold zone (papers/hinge_law.md §7).
       std::vector<int> link_a, link_b;
       bool clamped_a = false, clamped_b = false;
-      for (int i = 0; i < run.mesh.num_nodes(); ++i) {
+      for (int i = 0; i < n_wall; ++i) {
         const double z = run.mesh.positions[i].z();
         const bool in_a = z > lo + tol && z < level - tol, in_b = z > level + tol && z < hi - tol;
         if (held[i]) {

@@ -66,6 +66,8 @@ struct Model {
   mechanics::CableNetwork cables;
   std::vector<CableInfo> cable_info;
   int membrane_nodes = 0;                        // nodes of the membrane mesh (the first ones)
+  // The membrane's nodes: 0 .. num_membrane_nodes() - 1 (all nodes of a model without cables).
+  int num_membrane_nodes() const { return cables.empty() ? mesh.num_nodes() : membrane_nodes; }
   WorkLimits limits;                             // the guards it was assembled under (time_step checks the steps)
 
   // Prescribed loads (no gas) / gas-coupled loads (load k is compartment k).
