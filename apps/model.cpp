@@ -202,6 +202,13 @@ void resolve_cables(Model& m, std::vector<int>& anchors) {
                                                         names_of(m.mesh.node_groups) + ")");
         return it->second.front();
       }
+      case CableEndSpec::Kind::near: {
+        if (m.membrane_nodes == 0) throw SceneError(sc.file, key + ".near", "the scene has no mesh nodes");
+        int best = 0;
+        for (int i = 1; i < m.membrane_nodes; ++i)
+          if ((m.mesh.positions[i] - p).squaredNorm() < (m.mesh.positions[best] - p).squaredNorm()) best = i;
+        return best;
+      }
       case CableEndSpec::Kind::point: {
         const auto it = points.find(e.point);
         if (it != points.end()) return it->second;

@@ -317,8 +317,8 @@ namespace {
 CableEndSpec parse_cable_end(Section& e) {
   CableEndSpec end;
   int given = 0;
-  for (const char* k : {"node", "group", "point", "anchor"}) given += e.has(k);
-  if (given != 1) e.fail("", "must give exactly one of node, group, point, anchor");
+  for (const char* k : {"node", "group", "near", "point", "anchor"}) given += e.has(k);
+  if (given != 1) e.fail("", "must give exactly one of node, group, near, point, anchor");
   auto xyz = [&](const std::string& key) {
     const std::vector<double> p = e.numbers(key, {}, 3);
     for (double c : p)
@@ -331,6 +331,9 @@ CableEndSpec parse_cable_end(Section& e) {
   } else if (e.has("group")) {
     end.kind = CableEndSpec::Kind::group;
     end.group = e.text("group", "", true);
+  } else if (e.has("near")) {
+    end.kind = CableEndSpec::Kind::near;
+    end.point = xyz("near");
   } else if (e.has("point")) {
     end.kind = CableEndSpec::Kind::point;
     end.point = xyz("point");

@@ -128,11 +128,13 @@ struct BodyForceSpec {
 // One end of a cable ("from", "to"): exactly one of
 //   {"node": i}           mesh node i;
 //   {"group": "name"}     the one node of a single-node group (the disc's "centre");
+//   {"near": [x, y, z]}   the mesh node nearest that reference point (a node of a .msh without
+//                         its own group);
 //   {"point": [x, y, z]}  a free node the model adds at that reference point (cable ends giving
 //                         the same point share it: a junction);
 //   {"anchor": [x, y, z]} a fixed node the model adds there (a support in space).
 struct CableEndSpec {
-  enum class Kind { node, group, point, anchor } kind = Kind::node;
+  enum class Kind { node, group, near, point, anchor } kind = Kind::node;
   int node = -1;
   std::string group;
   std::array<double, 3> point{0, 0, 0};  // [m], reference = start position

@@ -349,7 +349,11 @@ BOOST_AUTO_TEST_CASE(cable_errors_name_the_key) {
   BOOST_TEST(error_of(replaced(tied_disc, R"({"group": "centre"})", R"({"group": "rim"})"))
                  .rfind("s.json: cables[0].from.group: \"rim\" is not a node group of one node", 0) == 0);
   BOOST_TEST(error_of(replaced(tied_disc, R"({"group": "centre"})", R"({"group": "centre", "node": 0})")) ==
-             "s.json: cables[0].from: must give exactly one of node, group, point, anchor");
+             "s.json: cables[0].from: must give exactly one of node, group, near, point, anchor");
+  {  // the mesh node nearest a point: the disc's centre
+    const ia::Model near = ia::assemble_model(ia::parse_scene(replaced(tied_disc, R"({"group": "centre"})", R"({"near": [1e-3, 0, 0]})"), "s.json"));
+    BOOST_TEST(near.cable_info.at(0).nodes.front() == near.mesh.node_groups.at("centre").front());
+  }
   BOOST_TEST(error_of(replaced(tied_disc, R"({"group": "centre"})", R"({"node": 100000})")).rfind("s.json: cables[0].from.node: 100000 is not a mesh node", 0) == 0);
   BOOST_TEST(error_of(replaced(tied_disc, R"("segments": 4)", R"("segments": 0)")).rfind("s.json: cables[0].segments: must be a whole number in [1,", 0) == 0);
   BOOST_TEST(error_of(replaced(tied_disc, R"("segments": 4)", R"("segments": 4, "length": 1, "prestrain": 0.1)")) ==
