@@ -2,6 +2,7 @@
 // of both solvers against hand values), load regions with their schedules, and the errors that
 // name the key before anything is written.
 
+#include "apps/hinges.hpp"
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
 #include "fem_reference/membrane_fe.hpp"
@@ -382,6 +383,32 @@ BOOST_AUTO_TEST_CASE(cable_errors_name_the_key) {
     many["cables"][k] = {{"from", {{"anchor", {0, 0, k}}}}, {"to", {{"anchor", {1, 0, k}}}}, {"segments", 1000000}};
   const std::string e = error_of(many.dump());
   BOOST_TEST(e.rfind("s.json: cables: 1e+09 cable segments", 0) == 0, e);
+}
+
+// Hinge rings and links are the tube's own nodes: a cable whose interior node sits beside the
+// tube at exactly the level of a ring (radius > r, the same z) must not join that ring.
+BOOST_AUTO_TEST_CASE(hinge_rings_leave_out_cable_nodes) {
+  const std::string tube = R"({
+    "mesh": {"shape": "tube", "radius": 0.012, "length": 0.2, "edge_length": 0.008},
+    "material": {"youngs_modulus": 1.08e8, "poisson_ratio": 0.3, "density": 910, "thickness": 1.04e-4},
+    "drives": {"hinges": [{"fold_z": 0.1, "drive": false, "link_length": 0.1, "couple": "links"}]},
+    "time": {"end": 0.001}, "output": {"vtu": false}
+  })";
+  const ia::Model plain = ia::assemble_model(ia::parse_scene(tube, "h.json"));
+  const std::vector<double> x0 = plain.initial_flat();
+  const ia::HingeSet h0 = ia::build_hinges(plain, x0.data(), std::vector<double>(plain.mesh.num_nodes(), 1.0));
+  const double z = plain.mesh.positions.at(h0.drives.at(0).rings().near_a.front()).z();
+  nlohmann::json j = nlohmann::json::parse(tube);
+  j["cables"] = {{{"from", {{"anchor", {0.05, 0, z - 0.01}}}}, {"to", {{"anchor", {0.05, 0, z + 0.01}}}}, {"segments", 2}}};
+  const ia::Model m = ia::assemble_model(ia::parse_scene(j.dump(), "h.json"));
+  const int side = m.cable_info.at(0).nodes.at(1);
+  BOOST_REQUIRE(std::abs(m.mesh.positions[side].z() - z) < 1e-12);
+  const std::vector<double> x = m.initial_flat();
+  const ia::HingeSet h = ia::build_hinges(m, x.data(), std::vector<double>(m.mesh.num_nodes(), 1.0));
+  const mechanics::HingeRings& r = h.drives.at(0).rings();
+  for (const auto* ring : {&r.near_a, &r.far_a, &r.near_b, &r.far_b})
+    for (int node : *ring) BOOST_TEST(node < m.num_membrane_nodes());
+  BOOST_TEST(r.near_a == h0.drives.at(0).rings().near_a);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
