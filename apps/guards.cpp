@@ -52,6 +52,7 @@ MeshEstimate estimate_mesh(const MeshSpec& s) {
     const double bytes = static_cast<double>(fs::file_size(s.file, ec));
     e.triangles = ec ? 0.0 : bytes / 30;
     e.nodes = 0.5 * e.triangles;
+  } else if (s.shape == "none") {  // cables only: no triangles
   } else if (s.preset == "paper") {  // the paper's counts (README, mesh.preset)
     e.triangles = s.shape == "tube" ? 48 : s.shape == "torus" ? 288 : 720;
     e.nodes = s.shape == "tube" ? 30 : s.shape == "torus" ? 144 : 362;
@@ -128,6 +129,19 @@ void check_contact_candidates(const ContactEstimate& e, double thickness, double
                        " of memory: more than this machine's " + gigabytes(memory) +
                        "; use a smaller value (the skin's default is max(0.5 thickness, mean edge length / 4)), or pass "
                        "--allow-large to try anyway");
+}
+
+void check_cable_size(const std::vector<CableSpec>& cables, const std::string& file, const WorkLimits& limits) {
+  double segments = 0;
+  for (const CableSpec& c : cables) segments += c.segments;
+  // a node and a segment: positions, velocities, forces, masses, the segment, output rows
+  const double memory = 200e6 + 1e3 * segments;
+  const std::string what = g3(segments) + " cable segments (~" + gigabytes(memory) + " of memory)";
+  if (!(segments <= WorkLimits::hard_max_triangles))
+    throw SceneError(file, "cables", what + ": above the " + g3(WorkLimits::hard_max_triangles) + " nodes the numbering holds");
+  if (!limits.allow_large && memory > WorkLimits::memory_bytes())
+    throw SceneError(file, "cables", what + ": more than this machine's " + gigabytes(WorkLimits::memory_bytes()) +
+                                         "; use fewer segments, or pass --allow-large to try anyway");
 }
 
 double step_count(double end, double dt) { return std::max(0.0, std::ceil(end / dt - 1e-9)); }

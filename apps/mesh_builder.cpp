@@ -69,6 +69,7 @@ geometry::Mesh build_mesh(const MeshSpec& s, const std::string& file, const Work
   const bool paper = s.preset == "paper";
   if (s.shape == "file") return read_mesh_file(s, file);
   try {
+    if (s.shape == "none") return geometry::Mesh{};  // cables only (the model adds their nodes)
     if (s.shape == "disc") return geometry::make_disc(s.radius, s.edge_length);
     if (s.shape == "capped_cylinder") return geometry::make_capped_cylinder(s.radius, s.length, s.edge_length, s.structured);
     if (s.shape == "sphere") return geometry::make_sphere(s.radius, s.edge_length);
@@ -196,10 +197,11 @@ MeshScene parse_mesh_scene(const std::string& text, const std::string& path) {
   {
     Section m = top.section("mesh", true);
     sc.mesh = parse_mesh_section(m);
+    if (sc.mesh.shape == "none") m.fail("shape", "\"none\" has no mesh to write (a scene of cables alone)");
   }
   if (top.has("fold")) sc.fold = top.raw("fold");
   for (const char* run_key : {"material", "membrane", "pressure", "boundary", "damping", "time", "output", "solver",
-                              "gas", "integrator", "contact"})
+                              "gas", "integrator", "contact", "cables"})
     if (top.has(run_key)) top.raw(run_key);  // belongs to `inflate run`; not read here
   top.finish();
   return sc;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -29,6 +30,11 @@ void resolve_parts(Model& m) {
   m.membrane.strain = sc.membrane.strain;
   m.membrane.wrinkling = sc.membrane.wrinkling;
   for (const PartSpec& p : sc.parts) m.part_names.push_back(p.name);
+  if (sc.parts.empty()) {
+    // no membrane (mesh.shape none, cables only): a valid material that no element uses
+    m.membrane.material = mechanics::Material{1.0, 0.0, 1.0, 1.0};
+    return;
+  }
   if (sc.parts.size() == 1 && sc.parts[0].groups.empty()) {
     m.membrane.material = sc.parts[0].material;  // the one-part shorthand: no per-element table
     return;
@@ -150,21 +156,187 @@ std::vector<int> nodes_of_group(const Model& m, const std::string& group, const 
   return {set.begin(), set.end()};
 }
 
+// The union of the nodes of several groups (sorted); `all_if_empty`: every node when none is named.
+std::vector<int> nodes_of_groups(const Model& m, const std::vector<std::string>& groups, const std::string& key,
+                                 bool all_if_empty) {
+  std::set<int> nodes;
+  if (groups.empty() && all_if_empty)
+    for (int i = 0; i < m.mesh.num_nodes(); ++i) nodes.insert(i);
+  for (const std::string& g : groups) {
+    const std::vector<int> v = nodes_of_group(m, g, key);
+    nodes.insert(v.begin(), v.end());
+  }
+  return {nodes.begin(), nodes.end()};
+}
+
+// Scene::selections as node groups of the mesh, in the order given (a selection may use an
+// earlier one).
+void resolve_selections(Model& m) {
+  const Scene& sc = m.scene;
+  for (std::size_t i = 0; i < sc.selections.size(); ++i) {
+    const SelectionSpec& s = sc.selections[i];
+    const std::string key = "selections[" + std::to_string(i) + "]";
+    if (m.mesh.node_groups.count(s.name) || m.mesh.element_groups.count(s.name))
+      throw SceneError(sc.file, key + ".name", "\"" + s.name + "\" is already a group of the mesh");
+    std::vector<int> inside;
+    for (int node : nodes_of_groups(m, s.groups, key + ".groups", true)) {
+      const geometry::Vec3& q = m.mesh.positions[node];
+      bool in = true;
+      for (int c = 0; c < 3; ++c) in &= q[c] >= s.box_min[c] && q[c] <= s.box_max[c];
+      if (in) inside.push_back(node);
+    }
+    if (inside.empty()) throw SceneError(sc.file, key, "selects no node");
+    m.mesh.node_groups[s.name] = std::move(inside);
+  }
+}
+
+// (node, component) pairs of a list of held groups; `mark`: record the fully held nodes (held from
+// the start: the contact model treats them as of infinite mass).
+std::vector<std::array<int, 2>> held_dofs(Model& m, const std::vector<FixedSpec>& fixed, const std::string& key, bool mark) {
+  std::vector<std::array<int, 2>> dofs;
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    const FixedSpec& f = fixed[i];
+    for (int node : nodes_of_group(m, f.group, key + "[" + std::to_string(i) + "].group")) {
+      for (int c = 0; c < 3; ++c)
+        if (f.components[c]) dofs.push_back({node, c});
+      if (mark && f.components[0] && f.components[1] && f.components[2]) m.fully_held[node] = 1;
+    }
+  }
+  return dofs;
+}
+
+// Scene::stages: held dofs, the nodal forces (each stage's whole set: a stage that sets none keeps
+// the previous one's), the watched nodes; and the nodes damping.kinetic watches.
+void resolve_stages(Model& m) {
+  const Scene& sc = m.scene;
+  std::vector<std::pair<int, geometry::Vec3>> forces;
+  for (std::size_t k = 0; k < sc.stages.size(); ++k) {
+    const StageSpec& spec = sc.stages[k];
+    const std::string key = "stages[" + std::to_string(k) + "]";
+    Stage st;
+    st.name = spec.name;
+    st.fix = held_dofs(m, spec.fix, key + ".fix", false);
+    if (spec.sets_forces) {
+      std::map<int, geometry::Vec3> sum;
+      for (std::size_t j = 0; j < spec.forces.size(); ++j) {
+        const NodalForceSpec& nf = spec.forces[j];
+        const std::vector<int> nodes = nodes_of_groups(m, nf.groups, key + ".nodal_forces[" + std::to_string(j) + "].groups", false);
+        const geometry::Vec3 share = geometry::Vec3(nf.force[0], nf.force[1], nf.force[2]) / static_cast<double>(nodes.size());
+        for (int node : nodes) {
+          auto it = sum.emplace(node, geometry::Vec3::Zero()).first;
+          it->second += share;
+        }
+      }
+      forces.assign(sum.begin(), sum.end());
+    }
+    st.forces = forces;
+    st.ramp_time = spec.ramp_time;
+    st.duration = spec.duration;
+    st.until_steady = spec.until_steady;
+    st.stop_if_unsteady = spec.stop_if_unsteady;
+    st.hold = spec.hold;
+    if (spec.until_steady) st.watched = nodes_of_groups(m, spec.hold.groups, key + ".until_steady.groups", false);
+    m.stages.push_back(std::move(st));
+  }
+  if (sc.kinetic_damping.on)
+    m.kinetic_damping_nodes = nodes_of_groups(m, sc.kinetic_damping.groups, "damping.kinetic.groups", true);
+}
+
 void resolve_supports(Model& m) {
   const Scene& sc = m.scene;
   m.fully_held.assign(m.mesh.num_nodes(), 0);
-  for (std::size_t i = 0; i < sc.fixed.size(); ++i) {
-    const FixedSpec& f = sc.fixed[i];
-    for (int node : nodes_of_group(m, f.group, "boundary.fixed[" + std::to_string(i) + "].group")) {
-      for (int c = 0; c < 3; ++c)
-        if (f.components[c]) m.fixed_dofs.push_back({node, c});
-      if (f.components[0] && f.components[1] && f.components[2]) m.fully_held[node] = 1;
-    }
-  }
+  m.fixed_dofs = held_dofs(m, sc.fixed, "boundary.fixed", true);
   for (std::size_t i = 0; i < sc.point_masses.size(); ++i) {
     const PointMassSpec& pm = sc.point_masses[i];
     const std::vector<int> nodes = nodes_of_group(m, pm.group, "point_masses[" + std::to_string(i) + "].group");
     for (int node : nodes) m.point_masses.emplace_back(node, pm.mass / static_cast<double>(nodes.size()));
+  }
+}
+
+// Cables: each end resolved to a node (mesh node, single-node group, or a node added at a
+// point or an anchor), the interior nodes added on the straight line between the ends (reference
+// and start state alike), the segments of equal rest length; anchors held. Before the supports,
+// so that the added nodes are in fully_held.
+void resolve_cables(Model& m, std::vector<int>& anchors) {
+  const Scene& sc = m.scene;
+  m.membrane_nodes = m.mesh.num_nodes();
+  std::map<std::array<double, 3>, int> points;  // nodes added at `point` ends, shared
+  auto add_node = [&](const geometry::Vec3& X, const geometry::Vec3& x0) {
+    m.mesh.positions.push_back(X);
+    m.initial_positions.push_back(x0);
+    return m.mesh.num_nodes() - 1;
+  };
+  auto end_node = [&](const CableEndSpec& e, const std::string& key) {
+    const geometry::Vec3 p(e.point[0], e.point[1], e.point[2]);
+    switch (e.kind) {
+      case CableEndSpec::Kind::node:
+        if (e.node >= m.membrane_nodes)
+          throw SceneError(sc.file, key + ".node", std::to_string(e.node) + " is not a mesh node (the mesh has " +
+                                                       std::to_string(m.membrane_nodes) + ")");
+        return e.node;
+      case CableEndSpec::Kind::group: {
+        const auto it = m.mesh.node_groups.find(e.group);
+        if (it == m.mesh.node_groups.end() || it->second.size() != 1)
+          throw SceneError(sc.file, key + ".group", "\"" + e.group + "\" is not a node group of one node (node groups: " +
+                                                        names_of(m.mesh.node_groups) + ")");
+        return it->second.front();
+      }
+      case CableEndSpec::Kind::near: {
+        if (m.membrane_nodes == 0) throw SceneError(sc.file, key + ".near", "the scene has no mesh nodes");
+        int best = 0;
+        for (int i = 1; i < m.membrane_nodes; ++i)
+          if ((m.mesh.positions[i] - p).squaredNorm() < (m.mesh.positions[best] - p).squaredNorm()) best = i;
+        return best;
+      }
+      case CableEndSpec::Kind::point: {
+        const auto it = points.find(e.point);
+        if (it != points.end()) return it->second;
+        return points[e.point] = add_node(p, p);
+      }
+      case CableEndSpec::Kind::anchor:
+        anchors.push_back(add_node(p, p));
+        return anchors.back();
+    }
+    return -1;
+  };
+  for (std::size_t k = 0; k < sc.cables.size(); ++k) {
+    const CableSpec& c = sc.cables[k];
+    const std::string key = "cables[" + std::to_string(k) + "]";
+    CableInfo info;
+    info.name = c.name;
+    if (m.mesh.node_groups.count(c.name))
+      throw SceneError(sc.file, key + ".name", "\"" + c.name + "\" is already a node group of the mesh");
+    const int a = end_node(c.from, key + ".from"), b = end_node(c.to, key + ".to");
+    if (a == b) throw SceneError(sc.file, key + ".to", "is the same node as from");
+    const geometry::Vec3 Xa = m.mesh.positions[a], Xb = m.mesh.positions[b];
+    const geometry::Vec3 xa = m.initial_positions[a], xb = m.initial_positions[b];
+    info.reference_chord = (Xb - Xa).norm();
+    info.rest_length = c.length > 0 ? c.length : info.reference_chord / (1 + c.prestrain);
+    if (!(info.rest_length > 0))
+      throw SceneError(sc.file, key, "the ends coincide in the reference state: give the cable's length");
+    info.nodes.push_back(a);
+    for (int j = 1; j < c.segments; ++j) {
+      const double s = static_cast<double>(j) / c.segments;
+      info.nodes.push_back(add_node(Xa + s * (Xb - Xa), xa + s * (xb - xa)));
+    }
+    info.nodes.push_back(b);
+    info.first_segment = static_cast<int>(m.cables.segments().size());
+    info.segments = c.segments;
+    for (int j = 0; j < c.segments; ++j) {
+      mechanics::CableSegment seg;
+      seg.a = info.nodes[j];
+      seg.b = info.nodes[j + 1];
+      seg.rest_length = info.rest_length / c.segments;
+      seg.axial_stiffness = c.material.axial_stiffness();
+      seg.mass_per_length = c.material.mass_per_length();
+      seg.wave_speed = c.material.wave_speed();
+      seg.cable = static_cast<int>(k);
+      m.cables.add_segment(seg);
+    }
+    std::vector<int> group = info.nodes;
+    std::sort(group.begin(), group.end());
+    m.mesh.node_groups[c.name] = group;
+    m.cable_info.push_back(std::move(info));
   }
 }
 
@@ -175,14 +347,7 @@ void resolve_body_forces(Model& m) {
     f.acceleration = geometry::Vec3(b.acceleration[0], b.acceleration[1], b.acceleration[2]);
     f.start_time = b.start_time;
     f.end_time = b.end_time;
-    std::set<int> nodes;
-    if (b.groups.empty())
-      for (int i = 0; i < m.mesh.num_nodes(); ++i) nodes.insert(i);
-    for (const std::string& g : b.groups) {
-      const std::vector<int> v = nodes_of_group(m, g, b.name + ".groups");
-      nodes.insert(v.begin(), v.end());
-    }
-    f.nodes.assign(nodes.begin(), nodes.end());
+    f.nodes = nodes_of_groups(m, b.groups, b.name + ".groups", true);
     m.body_forces.push_back(std::move(f));
   }
 }
@@ -222,7 +387,7 @@ void check_step_estimate(const Scene& sc, const WorkLimits& limits) {
   std::string how = given.str();
   if (!(dt > 0)) {
     // no edge_length (the paper's counts, a mesh file): known after meshing (time_step)
-    if (sc.mesh.preset == "paper" || sc.mesh.shape == "file") return;
+    if (sc.mesh.preset == "paper" || sc.mesh.shape == "file" || sc.mesh.shape == "none") return;
     double c_max = 0;
     for (const PartSpec& p : sc.parts) {
       const mechanics::Material& m = p.material;
@@ -254,6 +419,7 @@ std::vector<double> Model::initial_flat() const { return geometry::flat_position
 // The table of contents of a model: mesh and fold, parts, loads, supports and masses, drives, contact.
 Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   check_mesh_size(scene.mesh, scene.file, limits);
+  check_cable_size(scene.cables, scene.file, limits);
   check_step_estimate(scene, limits);
   Model m;
   m.scene = scene;
@@ -261,7 +427,15 @@ Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   m.mesh = build_mesh(scene.mesh, scene.file, limits);
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
   resolve_parts(m);
+  std::vector<int> anchors;
+  resolve_cables(m, anchors);
+  resolve_selections(m);
   resolve_supports(m);
+  for (int node : anchors) {
+    for (int c = 0; c < 3; ++c) m.fixed_dofs.push_back({node, c});
+    m.fully_held[node] = 1;
+  }
+  resolve_stages(m);
   resolve_body_forces(m);
   check_hinges(m);
   resolve_loads(m);

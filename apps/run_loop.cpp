@@ -5,6 +5,7 @@
 #include "apps/hinges.hpp"
 #include "contact/contact_model.hpp"
 #include "geometry/dxf_writer.hpp"
+#include "mechanics/kinetic_damping.hpp"
 #include "mechanics/steady_state.hpp"
 #include "springmass/membrane.hpp"
 
@@ -51,7 +52,20 @@ void SolverAdapter::write_serial_state(const std::string& file, const Model& mod
       vel.values.push_back(v.velocity(d));
       acc.values.push_back(v.acceleration(d));
     }
-  geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, {disp, vel, acc}, cell_fields(v.x));
+  std::vector<geometry::VtuField> cells = cell_fields(v.x);
+  if (model.cables.empty()) {
+    geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, {disp, vel, acc}, cells);
+    return;
+  }
+  // Cable segments as line cells after the triangles: the membrane fields are 0 on them, the
+  // cell field cable_tension (Eq C1 of mechanics/cable.hpp) [N] is 0 on the triangles.
+  std::vector<std::array<int, 2>> lines;
+  for (const mechanics::CableSegment& sg : model.cables.segments()) lines.push_back({sg.a, sg.b});
+  for (geometry::VtuField& f : cells) f.values.resize(f.values.size() + lines.size() * f.components, 0.0);
+  geometry::VtuField tension{"cable_tension", 1, std::vector<double>(model.mesh.num_triangles(), 0.0)};
+  for (double t : model.cables.tensions(v.x)) tension.values.push_back(t);
+  cells.push_back(std::move(tension));
+  geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, lines, {disp, vel, acc}, cells);
 }
 
 namespace {
@@ -111,7 +125,8 @@ class RunLoop {
     for (long s = 0; s <= n_steps_; ++s) {
       if (!apply_loads(s)) break;
       step(s);
-      if (status_ != "finished") break;
+      if (status_ != "finished" || stages_over_) break;
+      after_step();
       report_progress(s);
     }
     return finish();
@@ -160,6 +175,22 @@ class RunLoop {
     for (const auto& [name, nodes] : model_.mesh.node_groups)
       if (nodes.size() == 1) probes_.emplace_back(name, nodes.front());
     n_steps_ = static_cast<long>(step_count(sc_.time.end, dt));  // time_step refused counts a long cannot hold
+    if (sc_.kinetic_damping.on) kinetic_.emplace(sc_.kinetic_damping.falling_steps);
+    if (!model_.stages.empty()) {
+      // As long as the stages need at most: each stage after the first starts one step after
+      // the check that ended the last.
+      n_steps_ = 0;
+      for (const Stage& st : model_.stages) {
+        const StageSteps c = stage_steps(st, dt);
+        n_steps_ += c.ramp + c.hold + 1;
+      }
+      const std::size_t ndof = 3 * static_cast<std::size_t>(model_.mesh.num_nodes());
+      nodal_from_.assign(ndof, 0.0);
+      nodal_to_.assign(ndof, 0.0);
+      dead_load_.assign(ndof, 0.0);
+      summary_["stages"] = nlohmann::json::array();
+      enter_stage(0, false);
+    }
     output_every_ = steps_between(sc_.output.interval, dt, n_steps_);
     history_every_ = steps_between(sc_.output.history_interval, dt, n_steps_);
     energy_floor_ = model_.energy_floor();
@@ -177,6 +208,13 @@ class RunLoop {
       for (const BodyForce& b : model_.body_forces) summary_["body_forces"].push_back(b.name);
     }
     summary_["nodes"] = model_.mesh.num_nodes();
+    if (!model_.cables.empty()) {
+      summary_["cables"] = nlohmann::json::array();
+      for (const CableInfo& c : model_.cable_info) summary_["cables"].push_back(c.name);
+      summary_["cable_segments"] = model_.cables.segments().size();
+      summary_["cable_nodes_added"] = model_.mesh.num_nodes() - model_.membrane_nodes;
+      summary_["dt_cable_bound"] = model_.cables.stable_time_step();
+    }
     summary_["triangles"] = model_.mesh.num_triangles();
     summary_["damping_alpha"] = sc_.damping_alpha;
     summary_["complete"] = false;
@@ -198,6 +236,10 @@ class RunLoop {
     if (per_load_columns())
       for (const LoadRegion& r : model_.loads) hist_ << ",p_gauge_" << r.name << ",V_" << r.name;
     if (contact_) hist_ << ",contact_pairs,penalty_energy,max_penetration";
+    if (!model_.cables.empty()) {
+      hist_ << ",cable_strain_energy,cable_max_tension";
+      for (const CableInfo& c : model_.cable_info) hist_ << ",tension_max_" << c.name;
+    }
     hinges_.write_header(hist_);
     if (tip_) hist_ << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
     for (const auto& p : probes_) hist_ << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
@@ -236,6 +278,8 @@ class RunLoop {
 
   // The dead loads, handed to the solver again only when one switches on or off.
   // No allocation on the steps where nothing switches.
+  // With stages: plus the stage's nodal forces, f = f_from + min(1, k / n_ramp) (f_to - f_from) at
+  // the k-th step of the stage (k = 1, 2, ...), handed over at every step of a ramp.
   void apply_body_forces(double t) {
     bool changed = body_active_.size() != model_.body_forces.size();
     body_active_.resize(model_.body_forces.size(), 0);
@@ -244,13 +288,139 @@ class RunLoop {
       changed |= on != body_active_[k];
       body_active_[k] = on;
     }
-    if (changed) solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
+    if (model_.stages.empty()) {
+      if (changed) solver_.set_body_force(body_force_at(model_, solver_.node_masses(), t));
+      return;
+    }
+    if (changed) body_base_ = body_force_at(model_, solver_.node_masses(), t);
+    const bool ramping = stage_steps_ < ramp_steps_;
+    if (!changed && !ramping && !stage_forces_changed_) return;
+    const double f = ramp_steps_ > 0 ? std::min(1.0, double(stage_steps_ + 1) / double(ramp_steps_)) : 1.0;
+    for (std::size_t i = 0; i < dead_load_.size(); ++i)
+      dead_load_[i] = (body_base_.empty() ? 0.0 : body_base_[i]) + nodal_from_[i] + f * (nodal_to_[i] - nodal_from_[i]);
+    solver_.set_body_force(dead_load_);
+    stage_forces_changed_ = false;
+  }
+
+  // Enters stage k (or ends the stages at k = #stages): its held dofs from now on, its forces
+  // ramped from the last stage's, its step counts. mid_step: entered in the observer of a step
+  // that still carries the last stage's loads, so the stage's first step is the next one.
+  void enter_stage(std::size_t k, bool mid_step) {
+    stage_ = k;
+    stage_steps_ = mid_step ? -1 : 0;
+    if (k >= model_.stages.size()) return;
+    const Stage& st = model_.stages[k];
+    const double dt = solver_.dt();
+    for (const auto& d : st.fix) solver_.fix_dof(d[0], d[1]);
+    nodal_from_ = nodal_to_;
+    std::fill(nodal_to_.begin(), nodal_to_.end(), 0.0);
+    for (const auto& [node, force] : st.forces)
+      for (int c = 0; c < 3; ++c) nodal_to_[3 * node + c] += force[c];
+    stage_forces_changed_ = true;
+    const StageSteps c = stage_steps(st, dt);
+    ramp_steps_ = c.ramp;
+    hold_steps_ = c.hold;
+    window_steps_ = c.window;
+    if (st.until_steady) {
+      watched_reference_ = geometry::Vec3::Zero();
+      for (int i : st.watched) watched_reference_ += model_.mesh.positions[i];
+      watched_reference_ /= static_cast<double>(st.watched.size());
+      watched_start_ = centroid(st.watched, solver_.positions());
+    }
+    stage_start_time_ = solver_.time() + (mid_step ? dt : 0.0);
+    stage_restarts0_ = kinetic_ ? kinetic_->restarts() : 0;
+  }
+
+  // A stage's step counts at step dt: the ramp, the hold (duration, or the longest until_steady
+  // hold in whole windows) and the window.
+  struct StageSteps {
+    long ramp = 0, hold = 0, window = 1;
+  };
+  static StageSteps stage_steps(const Stage& st, double dt) {
+    StageSteps c;
+    c.ramp = static_cast<long>(std::ceil(st.ramp_time / dt));
+    if (!st.until_steady) {
+      c.hold = static_cast<long>(std::ceil(st.duration / dt));
+      return c;
+    }
+    c.window = std::max(1L, static_cast<long>(std::ceil(st.hold.window / dt)));
+    c.hold = c.window * static_cast<long>(std::ceil(st.hold.max_time / (static_cast<double>(c.window) * dt)));
+    return c;
+  }
+
+  geometry::Vec3 centroid(const std::vector<int>& nodes, const double* x) const {
+    geometry::Vec3 c = geometry::Vec3::Zero();
+    for (int i : nodes) c += geometry::Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    return c / static_cast<double>(nodes.size());
+  }
+
+  // This step's state is a stage's check: its end, or a window boundary of an until_steady hold.
+  bool stage_check_due() const {
+    if (stage_ >= model_.stages.size()) return false;
+    if (!model_.stages[stage_].until_steady) return stage_steps_ == ramp_steps_ + hold_steps_;
+    // until_steady: hold_steps_ is the longest hold, a whole number of windows
+    return stage_steps_ >= ramp_steps_ && (stage_steps_ - ramp_steps_) % window_steps_ == 0;
+  }
+
+  // At a due check (in the observer, with the state at t_n): ends the stage if its time is up,
+  // it is steady or it ran away, reports it and enters the next (zero-length stages end at once).
+  // Returns true if a stage ended here.
+  bool check_stage(const mechanics::StepView& v) {
+    bool ended = false;
+    while (stage_check_due()) {
+      const Stage& st = model_.stages[stage_];
+      nlohmann::json report = {{"name", st.name}, {"start_time", stage_start_time_}, {"end_time", v.time},
+                               {"steps", stage_steps_}};
+      if (st.until_steady) {
+        const geometry::Vec3 c = centroid(st.watched, v.x);
+        // The scale of the change: the displacement from the reference, or over the stage
+        // where that is larger (a release back towards the reference).
+        const double moved = (c - watched_reference_).norm(), scale = std::max(moved, (c - watched_start_).norm());
+        const long held = stage_steps_ - ramp_steps_;
+        const bool first = held == 0;
+        const double change = (c - watched_previous_).norm();
+        watched_previous_ = c;
+        const double residual = solver_.relative_residual();
+        const bool runaway = moved > st.hold.max_displacement;
+        const bool steady = !first && !runaway && change <= st.hold.tolerance * scale &&
+                            (st.hold.residual <= 0 || residual <= st.hold.residual);
+        if (!steady && !runaway && held < hold_steps_) return ended;  // hold on
+        report["steady"] = steady;
+        report["hold_time"] = held * solver_.dt();
+        report["relative_residual"] = residual;
+        report["watched_displacement"] = moved;
+        report["watched_change_over_window"] = change;
+        if (runaway) report["runaway"] = true;
+        if (!steady && st.stop_if_unsteady) {
+          stages_over_ = true;
+          std::ostringstream m;
+          m << "stage \"" << st.name << "\" " << (runaway ? "ran away (watched displacement " : "did not settle in ")
+            << (runaway ? moved : held * solver_.dt()) << (runaway ? " m)" : " s") << ": the staged run ends there (stop_if_unsteady)";
+          message_ = m.str();
+        }
+      }
+      if (kinetic_) report["kinetic_damping_restarts"] = kinetic_->restarts() - stage_restarts0_;
+      summary_["stages"].push_back(report);
+      if (options_.on_stage_end) options_.on_stage_end(StageEnd{static_cast<int>(stage_), st, v, solver_, summary_["stages"].back()});
+      ended = true;
+      if (stages_over_) return ended;
+      enter_stage(stage_ + 1, true);
+      if (stage_ >= model_.stages.size()) stages_over_ = true;
+    }
+    return ended;
+  }
+
+  // After each step: the stage's step count, and kinetic damping (a restart from rest at a peak
+  // of the watched nodes' kinetic energy).
+  void after_step() {
+    ++stage_steps_;
+    if (kinetic_) kinetic_->after_step(solver_, model_.kinetic_damping_nodes);
   }
 
   // One step, observed on history, output and steady-check steps and at the end.
   void step(long s) {
     const bool observe = options_.on_step || s % history_every_ == 0 || s % output_every_ == 0 || s == n_steps_ ||
-                         (steady_ && s % mechanics::SteadyRule::interval == 0);
+                         (steady_ && s % mechanics::SteadyRule::interval == 0) || stage_check_due();
     solver_.step(observe ? &observer_ : nullptr);
     if (!observe && solver_.non_finite()) solver_.step(&observer_);  // catch a blow-up between samples
     // The closest approach of every step, not only of the observed ones (the forces of x_n).
@@ -264,7 +434,8 @@ class RunLoop {
   }
 
   void observe(const mechanics::StepView& v) {
-    const bool final_step = v.step == n_steps_;
+    const bool stage_ended = check_stage(v);
+    const bool final_step = v.step == n_steps_ || stages_over_;
     const mechanics::EnergyBook& eb = solver_.energy();
     residual_ = solver_.relative_residual();
     double umax = 0, vmax = 0;
@@ -283,7 +454,7 @@ class RunLoop {
     }
     const bool last = final_step || status_ != "finished";
     const bool finite = std::isfinite(eb.kinetic) && !solver_.non_finite();
-    if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last) && finite) {
+    if ((sc_.output.vtu || sc_.output.dxf) && (v.step % output_every_ == 0 || last || stage_ended) && finite) {
       write_state(v);
       kept_.written = true;
     } else if ((sc_.output.vtu || sc_.output.dxf) && last && kept_.valid && !kept_.written) {
@@ -313,12 +484,24 @@ class RunLoop {
       const auto& cs = contact_->stats();
       hist_ << "," << cs.active_pairs() << "," << cs.penalty_energy << "," << cs.max_penetration;
     }
+    if (!model_.cables.empty()) write_cable_columns(v.x);
     hinges_.write_columns(hist_, v.x);
     if (tip_) write_tip_columns(hist_, *tip_, v);
     for (const auto& p : probes_)
       for (int c = 0; c < 3; ++c) hist_ << "," << v.x[3 * p.second + c] - model_.mesh.positions[p.second][c];
     hist_ << "\n";
     hist_.flush();
+  }
+
+  // Cables (mechanics/cable.hpp): their strain energy [J], the largest axial force of all and of
+  // each cable [N] at x_n; the largest over the observed steps goes to summary.json.
+  void write_cable_columns(const double* x) {
+    const std::vector<double> per_cable = model_.cables.max_tension_per_cable(x);
+    double t_max = 0;
+    for (double t : per_cable) t_max = std::max(t_max, t);
+    cable_max_tension_ = std::max(cable_max_tension_, t_max);
+    hist_ << "," << model_.cables.strain_energy(x) << "," << t_max;
+    for (double t : per_cable) hist_ << "," << t;
   }
 
   // Diverged: a non-finite value in any dof, or (after the first steps, once the energies are
@@ -398,6 +581,11 @@ class RunLoop {
     s["contact_work"] = eb.contact_work;
     s["energy_balance_error_rel"] = eb.relative_balance_error(energy_floor_);
     s["residual_rel"] = residual_;
+    if (kinetic_) {
+      s["kinetic_damping_restarts"] = kinetic_->restarts();
+      s["kinetic_damping_dissipation"] = eb.kinetic_damping_dissipation;
+    }
+    if (!model_.stages.empty()) s["stages_completed"] = s["stages"].size();
     double v_total = 0;
     for (const LoadRegion& r : model_.loads) v_total += mechanics::enclosed_volume(r.surface, xf.data());
     s["volume"] = v_total;
@@ -419,11 +607,25 @@ class RunLoop {
         s["contact_filter_steps_acting"] = filter_totals_.steps_acting;
         s["contact_filter_flagged_pairs"] = filter_totals_.flagged_pairs;
         s["contact_filter_impulses"] = filter_totals_.impulses;
+        s["contact_filter_impact_zones"] = filter_totals_.impact_zones;
+        s["contact_filter_zone_nodes"] = filter_totals_.zone_nodes;
         s["contact_filter_frozen_nodes"] = filter_totals_.frozen_nodes;
         s["contact_filter_candidate_rebuilds"] = filter_totals_.rebuilds;
         s["contact_filter_kinetic_change"] = filter_totals_.kinetic_change;
         s["contact_filter_wall_time_s"] = filter_totals_.seconds;
       }
+    }
+    if (!model_.cables.empty()) {
+      // at the final state, and the largest axial force of the history rows
+      const std::vector<double> t = model_.cables.max_tension_per_cable(xf.data());
+      s["cable_strain_energy"] = model_.cables.strain_energy(xf.data());
+      s["cable_max_tension_over_run"] = cable_max_tension_;
+      double t_max = 0;
+      for (std::size_t k = 0; k < t.size(); ++k) {
+        s["cable_max_tension_" + model_.cable_info[k].name] = t[k];
+        t_max = std::max(t_max, t[k]);
+      }
+      s["cable_max_tension"] = t_max;
     }
     if (gas_) gas_->add_summary(s);
     solver_.add_final_summary(s);
@@ -464,12 +666,14 @@ class RunLoop {
   contact::ContactParams contact_params_;
   // The continuous-collision filter over the run.
   struct FilterTotals {
-    long steps_acting = 0, flagged_pairs = 0, impulses = 0, frozen_nodes = 0, rebuilds = 0;
+    long steps_acting = 0, flagged_pairs = 0, impulses = 0, impact_zones = 0, zone_nodes = 0, frozen_nodes = 0, rebuilds = 0;
     double kinetic_change = 0, seconds = 0;
     void add(const contact::FilterStats& f) {
       steps_acting += f.flagged_pairs > 0;
       flagged_pairs += f.flagged_pairs;
       impulses += f.impulses;
+      impact_zones += f.impact_zones;
+      zone_nodes += f.zone_nodes;
       frozen_nodes += f.frozen_nodes;
       rebuilds += f.candidates_rebuilt;
       kinetic_change += f.kinetic_change;
@@ -477,6 +681,17 @@ class RunLoop {
     }
   } filter_totals_;
   std::optional<mechanics::SteadyRule> steady_;
+  std::optional<mechanics::KineticDamping> kinetic_;
+  // The staged protocol (Model::stages).
+  std::size_t stage_ = 0;        // the current stage (#stages: all done)
+  long stage_steps_ = 0;         // steps taken in it
+  long ramp_steps_ = 0, hold_steps_ = 0, window_steps_ = 1;  // StageSteps of the current stage
+  double stage_start_time_ = 0;
+  long stage_restarts0_ = 0;
+  bool stages_over_ = false, stage_forces_changed_ = false;
+  geometry::Vec3 watched_reference_ = geometry::Vec3::Zero(), watched_start_ = geometry::Vec3::Zero(),
+                 watched_previous_ = geometry::Vec3::Zero();
+  std::vector<double> nodal_from_, nodal_to_, body_base_, dead_load_;  // #nodes*3 [N]
   std::vector<double> gauges_, volumes_;                 // per load [Pa], [m^3]
   std::vector<char> body_active_;                        // per body force: on at the last step
   const std::vector<int>* tip_ = nullptr;                // end-rim nodes (tubes)
@@ -491,6 +706,7 @@ class RunLoop {
   std::string status_ = "finished", message_;
   double residual_ = std::nan("");
   double max_penetration_ = 0;
+  double cable_max_tension_ = 0;  // [N] over the history rows
   double energy_floor_ = 0;  // [J] Model::energy_floor(), the balance error's smallest scale
   double last_observed_time_ = 0;
   std::vector<double> final_positions_;
