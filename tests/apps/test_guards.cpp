@@ -3,6 +3,7 @@
 // by its key path.
 
 #include "apps/guards.hpp"
+#include "scene_errors.hpp"
 #include "apps/json_section.hpp"
 #include "apps/mesh_builder.hpp"
 
@@ -15,12 +16,7 @@ using namespace inflate_app;
 namespace {
 
 std::string json_error(const std::string& text) {
-  try {
-    parse_scene_json(text, "s.json");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return scene_errors::message_of([&] { parse_scene_json(text, "s.json"); });
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // (findings of fuzz_msh, fuzz/regressions.txt), never an exception without the file or a crash.
 
 #include "apps/mesh_builder.hpp"
+#include "scene_errors.hpp"
 #include "geometry/msh_io.hpp"
 
 #include <boost/test/unit_test.hpp>
@@ -29,12 +30,7 @@ std::string build_error(const std::string& msh_text) {
   MeshSpec spec;
   spec.shape = "file";
   spec.file = path.string();
-  try {
-    build_mesh(spec, "s.json");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return scene_errors::message_of([&] { build_mesh(spec, "s.json"); });
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include "apps/hinges.hpp"
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
+#include "scene_errors.hpp"
 #include "fem_reference/membrane_fe.hpp"
 #include "springmass/membrane.hpp"
 
@@ -60,14 +61,7 @@ geometry::Mesh only(const geometry::Mesh& m, const std::vector<int>& tris) {
   return s;
 }
 
-std::string error_of(const std::string& text) {
-  try {
-    ia::assemble_model(ia::parse_scene(text, "s.json"));
-  } catch (const ia::SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return scene_errors::assembly_error(text); }
 
 std::string replaced(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);

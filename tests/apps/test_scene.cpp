@@ -1,6 +1,7 @@
 // Scene parsing: documented defaults, and errors that name the file and the key.
 
 #include "apps/scene.hpp"
+#include "scene_errors.hpp"
 
 #include <boost/test/unit_test.hpp>
 
@@ -16,12 +17,7 @@ const char* minimal = R"({
 })";
 
 std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "s.json");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return scene_errors::message_of([&] { parse_scene(text, "s.json"); });
 }
 
 std::string with(const std::string& from, const std::string& to) {

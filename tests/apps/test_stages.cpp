@@ -5,6 +5,7 @@
 
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
+#include "scene_errors.hpp"
 
 #include <boost/test/unit_test.hpp>
 
@@ -73,14 +74,7 @@ json strip_scene(const std::filesystem::path& dir, double F) {
   return j;
 }
 
-std::string error_of(const json& scene) {
-  try {
-    ia::assemble_model(ia::parse_scene(scene.dump(), "s.json"));
-  } catch (const ia::SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const json& scene) { return scene_errors::assembly_error(scene.dump()); }
 
 }  // namespace
 
