@@ -424,7 +424,12 @@ class RunLoop {
     solver_.step(observe ? &observer_ : nullptr);
     if (!observe && solver_.non_finite()) solver_.step(&observer_);  // catch a blow-up between samples
     // The closest approach of every step, not only of the observed ones (the forces of x_n).
-    if (contact_) max_penetration_ = std::max(max_penetration_, contact_->stats().max_penetration);
+    if (contact_) {
+      const contact::ContactStats& cs = contact_->stats();
+      max_penetration_ = std::max(max_penetration_, cs.max_penetration);
+      contact_seconds_ += cs.broad_phase_seconds + cs.narrow_phase_seconds;
+      contact_stored_max_ = std::max(contact_stored_max_, cs.stored_point_triangle_candidates + cs.stored_edge_edge_candidates);
+    }
   }
 
   bool loads_fully_applied(double t) const {
@@ -602,6 +607,11 @@ class RunLoop {
       // over every step: max (h* - |d|) / h* of the active pairs, and the smallest gap / h*
       s["contact_max_penetration"] = max_penetration_;
       s["contact_min_gap_over_thickness"] = 1 - max_penetration_;
+      // The cost: the force evaluations (the velocity filter's own time is beside it) and
+      // the broad-phase rebuilds of the Verlet list.
+      s["contact_wall_time_s"] = contact_seconds_;
+      s["contact_broad_phase_rebuilds"] = contact_->broad_phase_rebuilds();
+      s["contact_stored_candidates_max"] = contact_stored_max_;
       if (contact_params_.separation > 0) {
         s["contact_filter_separation"] = contact_params_.separation;
         s["contact_filter_steps_acting"] = filter_totals_.steps_acting;
@@ -706,6 +716,8 @@ class RunLoop {
   std::string status_ = "finished", message_;
   double residual_ = std::nan("");
   double max_penetration_ = 0;
+  double contact_seconds_ = 0;         // contact forces over the run (broad + narrow phase) [s]
+  std::size_t contact_stored_max_ = 0;  // largest stored candidate list (point-triangle + edge-edge)
   double cable_max_tension_ = 0;  // [N] over the history rows
   double energy_floor_ = 0;  // [J] Model::energy_floor(), the balance error's smallest scale
   double last_observed_time_ = 0;

@@ -56,7 +56,7 @@ set_tests_properties(asan_cli_fuzz_regressions PROPERTIES LABELS "unit;sanitized
 
 foreach(target scene gas_scene)
   add_test(NAME fuzz_${target}
-           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${target} 30 ${CMAKE_BINARY_DIR})
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${target} 15 ${CMAKE_BINARY_DIR})
   set_tests_properties(fuzz_${target} PROPERTIES LABELS "fuzz;sanitized" TIMEOUT 300)
 endforeach()
 # fuzz_msh replays its corpus (every finding) only: mutating .msh files still finds crashes

@@ -215,9 +215,20 @@ CaseResult run_cantilever(const CaseContext& ctx, const std::string& solver, con
     if (!res.complete || !(radius > 0)) throw std::runtime_error("cantilever inflation: " + res.status);
   }
   const double p = s.pressure, mmax = M_PI * p * radius * radius * radius;
-  std::vector<double> targets = {0.1, 0.2, 0.3, 0.4};
-  for (int k = 0; k <= 14; ++k) targets.push_back(0.45 + 0.025 * k);
-  for (double T : {0.85, 0.9, 0.925, 0.95, 0.975, 1.0, 1.025, 1.05, 1.1}) targets.push_back(T);
+  // The load ladder: fine (0.025) across the wrinkling onset, which the onset bracket resolves;
+  // under --full also fine along the wrinkled branch and towards the collapse. At CI resolution
+  // the wrinkled branch and the approach to collapse go by 0.05 (20 stages, not 28): every
+  // criterion is measured on the same stages, the collapse T to 0.05 instead of 0.025.
+  std::vector<double> targets;
+  if (ctx.full) {
+    targets = {0.1, 0.2, 0.3, 0.4};
+    for (int k = 0; k <= 14; ++k) targets.push_back(0.45 + 0.025 * k);
+    for (double T : {0.85, 0.9, 0.925, 0.95, 0.975, 1.0, 1.025, 1.05, 1.1}) targets.push_back(T);
+  } else {
+    targets = {0.1, 0.25, 0.4};
+    for (int k = 0; k <= 6; ++k) targets.push_back(0.45 + 0.025 * k);
+    for (double T : {0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1}) targets.push_back(T);
+  }
   std::vector<double> loads;  // [N]
   for (double T : targets) loads.push_back(T * mmax / length);
 
