@@ -472,7 +472,13 @@ contact::ContactParams contact_parameters(const Model& model, const std::vector<
   // moved skin/2, and in a deployment the fastest node (the tip, metres per second) sets that
   // pace: 0.5 h* rebuilt every few steps on the Z-folded tube (82 % of the run time in the broad
   // phase); l_mean / 4 (1.5 mm there) ran 3.9x faster with ~6 candidates per node.
-  if (cp.skin < 0) cp.skin = std::max(0.5 * cp.thickness, 0.25 * geometry::mean_edge_length(model.mesh));
+  // Not given: that is the largest skin, and the list chooses its own below it at every rebuild
+  // (ContactParams::adaptive_skin): on the stowed reflector lens (edges 0.3 m, h* 0.25 mm, layers
+  // 1 mm apart) l_mean / 4 = 75 mm stored ~90 terms per triangle.
+  if (cp.skin < 0) {
+    cp.skin = std::max(0.5 * cp.thickness, 0.25 * geometry::mean_edge_length(model.mesh));
+    cp.adaptive_skin = true;
+  }
   // A skin or thickness of the mesh's size makes nearly every pair a candidate (memory ~ n^2):
   // refused before any list is built (apps/guards.hpp).
   check_contact_candidates(estimate_contact(model.initial_positions, model.mesh.triangles, cp.thickness + cp.skin),

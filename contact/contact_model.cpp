@@ -255,18 +255,71 @@ void ContactModel::broad_phase_brute(const double* x, double r) {
 // and node-node terms: every edge / node (not containing A) within r of node A belongs to a
 // triangle not containing A within r of A (its distance is <= theirs), so they are the sides and
 // corners of A's stored triangles with a nonzero weight, deduplicated per node.
-void ContactModel::exact_filter(const double* x, double r) {
-  std::size_t kept = 0;
+void ContactModel::candidate_distances(const double* x, double r) {
+  constexpr double beyond = std::numeric_limits<double>::infinity();
+  pt_distance_.resize(pt_candidates_.size());
   PointTriangleProximity pt;
-  for (const PtCandidate& c : pt_candidates_)
-    if (point_triangle_proximity(x + 3 * c.node, x + 3 * c.tri[0], x + 3 * c.tri[1], x + 3 * c.tri[2], r, pt))
-      pt_candidates_[kept++] = c;
+  for (std::size_t i = 0; i < pt_candidates_.size(); ++i) {
+    const PtCandidate& c = pt_candidates_[i];
+    pt_distance_[i] = point_triangle_proximity(x + 3 * c.node, x + 3 * c.tri[0], x + 3 * c.tri[1], x + 3 * c.tri[2], r, pt)
+                          ? pt.distance
+                          : beyond;
+  }
+  ee_distance_.resize(ee_candidates_.size());
+  for (std::size_t i = 0; i < ee_candidates_.size(); ++i) {
+    const EeCandidate& c = ee_candidates_[i];
+    ee_distance_[i] = segment_segment_distance(x + 3 * c.p[0], x + 3 * c.p[1], x + 3 * c.q[0], x + 3 * c.q[1]);
+  }
+}
+
+// Adaptive skin (ContactParams::adaptive_skin, contact/README.md §5). The box candidates were
+// collected with the skin `built`; their distances give, for every smaller skin s, the terms a
+// list of skin s would store, n(s). A list of skin s lasts N(s) = max(1, s / (2 u)) calls at the
+// last interval's drift u = max|x - X| / calls, so the cost per call is modelled as
+//   f(s) = C_rebuild / N(s) + n(s),   C_rebuild = R (#triangles + #edges) + #box candidates,
+// in units of one stored term evaluated by the narrow phase. R = 60: on the main job
+// (scenes/one_fold_tube.json) a rebuild cost 1.85 ms for 1088 triangles and 1650 edges, a
+// stored term ~11 ns per call (perf). The skins tried are s_min 2^(k/4) up to `built`.
+// Deterministic: from the positions alone.
+double ContactModel::choose_skin(double built) {
+  const double h = params_.thickness, s_min = std::min(0.5 * h, built);
+  skin_bins_.clear();
+  for (double s = s_min; s < built; s *= 1.189207115002721) skin_bins_.push_back(s);  // 2^(1/4)
+  skin_bins_.push_back(built);
+  const std::size_t k = skin_bins_.size();
+  skin_counts_.assign(k, 0);
+  auto count = [&](double d) {  // into the first bin whose list would store it (d < h + s)
+    const auto it = std::upper_bound(skin_bins_.begin(), skin_bins_.end(), d - h);
+    if (it != skin_bins_.end()) ++skin_counts_[static_cast<std::size_t>(it - skin_bins_.begin())];
+  };
+  for (double d : pt_distance_) count(d);
+  for (double d : ee_distance_) count(d);
+  const double rebuild = 60.0 * static_cast<double>(triangles_.size() + edges_.size()) +
+                         static_cast<double>(pt_candidates_.size() + ee_candidates_.size());
+  double best = built, best_cost = std::numeric_limits<double>::infinity(), stored = 0;
+  for (std::size_t i = 0; i < k; ++i) {
+    stored += static_cast<double>(skin_counts_[i]);
+    const double calls = drift_per_call_ > 0 ? std::max(1.0, skin_bins_[i] / (2 * drift_per_call_))
+                                             : std::numeric_limits<double>::infinity();
+    const double cost = rebuild / calls + stored;
+    if (cost < best_cost) best_cost = cost, best = skin_bins_[i];
+  }
+  return best;
+}
+
+void ContactModel::exact_filter(const double* x, double r) {
+  if (pt_distance_.size() != pt_candidates_.size() || ee_distance_.size() != ee_candidates_.size())
+    candidate_distances(x, r);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < pt_candidates_.size(); ++i)
+    if (pt_distance_[i] < r) pt_candidates_[kept++] = pt_candidates_[i];
   pt_candidates_.resize(kept);
   kept = 0;
-  for (const EeCandidate& c : ee_candidates_)
-    if (segment_segment_distance(x + 3 * c.p[0], x + 3 * c.p[1], x + 3 * c.q[0], x + 3 * c.q[1]) < r)
-      ee_candidates_[kept++] = c;
+  for (std::size_t i = 0; i < ee_candidates_.size(); ++i)
+    if (ee_distance_[i] < r) ee_candidates_[kept++] = ee_candidates_[i];
   ee_candidates_.resize(kept);
+  pt_distance_.clear();
+  ee_distance_.clear();
   // group the stored point-triangle candidates by node (counting sort)
   by_node_start_.assign(num_nodes_ + 1, 0);
   for (const PtCandidate& c : pt_candidates_) ++by_node_start_[c.node + 1];
@@ -311,17 +364,24 @@ void ContactModel::exact_filter(const double* x, double r) {
   }
 }
 
-void ContactModel::rebuild_candidates(const double* x, double inflation) {
+void ContactModel::rebuild_candidates(const double* x, double inflation, double* adaptive_skin, double slack) {
   pt_candidates_.clear();
   ee_candidates_.clear();
   pe_candidates_.clear();
   pp_candidates_.clear();
+  pt_distance_.clear();
+  ee_distance_.clear();
   if (params_.broad_phase == BroadPhase::brute_force)
     broad_phase_brute(x, inflation);
   else
     broad_phase_hash(x, inflation);
   stats_.box_point_triangle_candidates = pt_candidates_.size();
   stats_.box_edge_edge_candidates = ee_candidates_.size();
+  if (adaptive_skin != nullptr) {  // choose the skin, keep the terms within h* + it
+    candidate_distances(x, inflation);
+    *adaptive_skin = choose_skin(*adaptive_skin);
+    inflation = params_.thickness + *adaptive_skin + slack;
+  }
   exact_filter(x, inflation);
   ++rebuilds_;
   stats_.broad_phase_rebuilt = true;
@@ -524,21 +584,36 @@ void ContactModel::add_forces(const double* x, const double* v, double* f) {
     // narrow phase evaluates every stored term at x, so the active terms are exactly those of a
     // rebuild at x, in another order. slack = 16 eps (max|X| + h* + s) covers the rounding of the
     // distances and of |x - X|. NaN positions force a rebuild (which throws).
+    // With the adaptive skin the list's own skin skin_ (<= s) takes the place of s above.
     stats_.cell_size = cell_size;  // of the last rebuild
     stats_.used_hash_fallback = fallback;
     bool rebuild = !candidates_valid_ || x_rebuild_.size() != static_cast<std::size_t>(3 * num_nodes_);
     if (!rebuild) {
       stats_.max_displacement = displacement_since_rebuild(x);
-      rebuild = !(stats_.max_displacement <= 0.5 * s);
+      rebuild = !(stats_.max_displacement <= 0.5 * skin_);
     }
     if (rebuild) {
       double xmax = 0;
       for (int i = 0; i < 3 * num_nodes_; ++i) xmax = std::max(xmax, std::abs(x[i]));
       const double slack = 16 * DBL_EPSILON * (xmax + h + s);
-      rebuild_candidates(x, h + s + slack);
+      if (params_.adaptive_skin) {
+        // the drift of the interval that ends here; the boxes are built with up to twice the
+        // list's last skin (the first time with s), and the skin chosen among the smaller ones
+        const bool had_list = candidates_valid_ && calls_since_rebuild_ > 0;
+        if (had_list) drift_per_call_ = stats_.max_displacement / static_cast<double>(calls_since_rebuild_);
+        double built = had_list ? std::min(s, std::max(0.5 * h, 2 * skin_)) : s;
+        rebuild_candidates(x, h + built + slack, &built, slack);
+        skin_ = built;
+      } else {
+        rebuild_candidates(x, h + s + slack);
+        skin_ = s;
+      }
       x_rebuild_.assign(x, x + 3 * num_nodes_);
       candidates_valid_ = true;
+      calls_since_rebuild_ = 0;
     }
+    ++calls_since_rebuild_;
+    stats_.list_skin = skin_;
   }
   stats_.stored_point_triangle_candidates = pt_candidates_.size();
   stats_.stored_edge_edge_candidates = ee_candidates_.size();

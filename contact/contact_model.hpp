@@ -79,6 +79,7 @@ struct ContactStats {
   // the last rebuild indexed the nodes in the spatial hash (bounding box too sparse for the
   // dense grid) instead of the uniform grid
   bool used_hash_fallback = false;
+  double list_skin = 0;  // skin of the stored list [m] (ContactParams::skin, or the adaptive choice)
   int active_pairs() const { return point_triangle_pairs + edge_edge_pairs + point_edge_pairs + point_point_pairs; }
 };
 
@@ -157,7 +158,11 @@ class ContactModel {
   };
   void narrow_phase(const double* x, const double* v, double* f);
   void exact_filter(const double* x, double r);
-  void rebuild_candidates(const double* x, double inflation);
+  double choose_skin(double built_skin);
+  // Box broad phase at `inflation`, then the exact distance filter. With adaptive_skin: the skin
+  // the boxes were built with in, the chosen skin out (the filter then at h* + it + slack).
+  void rebuild_candidates(const double* x, double inflation, double* adaptive_skin = nullptr, double slack = 0);
+  void candidate_distances(const double* x, double r);
   void broad_phase_hash(const double* x, double inflation);
   void broad_phase_brute(const double* x, double inflation);
   void compute_boxes(const double* x, double inflation);
@@ -205,6 +210,12 @@ class ContactModel {
   // Verlet list state (skin > 0)
   std::vector<double> x_rebuild_;  // positions at the last rebuild
   bool candidates_valid_ = false;
+  double skin_ = 0;               // skin of the stored list [m]
+  long calls_since_rebuild_ = 0;  // add_forces() calls on the stored list
+  double drift_per_call_ = 0;     // max |x - X| / calls at the last rebuild (adaptive skin) [m]
+  std::vector<double> skin_bins_;         // adaptive skin: the skins tried [m]
+  std::vector<std::size_t> skin_counts_;  // ... and the box candidates each adds
+  std::vector<double> pt_distance_, ee_distance_;  // rebuild scratch: distances of the box candidates
   long rebuilds_ = 0;
   std::vector<ActivePair> active_;
   ContactStats stats_;

@@ -54,6 +54,12 @@ struct ContactParams {
   // rebuilding every call (same candidates and active pairs, forces equal up to summation
   // order). Recommended: recommended_skin(h*) = 0.5 h*.
   double skin = 0;
+  // With skin > 0: false (default) keeps the skin fixed; true makes `skin` the largest skin and
+  // chooses, at every rebuild, the list's skin in [min(0.5 h*, skin), skin] that minimises the
+  // modelled cost per call (rebuild cost over the calls it is expected to last, plus the stored
+  // terms; contact/README.md §5). Exactness is the same: the list is rebuilt when a node has
+  // moved half of the skin it was built with.
+  bool adaptive_skin = false;
   // [-], in [0, 1): floor of the continuous-collision velocity filter
   // (ContactModel::filter_velocities, contact/README.md §7) as a fraction of h*: no candidate
   // pair may come closer than separation h* (d_n / 2 for a pair already inside) during a step.

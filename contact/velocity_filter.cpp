@@ -358,7 +358,8 @@ bool ContactModel::settled_by_zone(const int* node, double d0) {
 
 const FilterStats& ContactModel::filter_velocities(const double* x, double* v, double dt) {
   filter_stats_ = FilterStats{};
-  const double h = params_.thickness, s = params_.skin;
+  // s: the skin of the stored list (ContactParams::skin, or the adaptive skin's choice)
+  const double h = params_.thickness, s = params_.skin > 0 && candidates_valid_ ? skin_ : params_.skin;
   filter_separation_ = params_.separation * h;
   if (filter_separation_ <= 0) return filter_stats_;
   if (inv_mass_.empty()) throw std::logic_error("ContactModel::filter_velocities: needs nodal masses (call set_masses)");
@@ -390,6 +391,8 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
     if (s > 0) {
       x_rebuild_.assign(x, x + 3 * n);
       candidates_valid_ = true;  // inflation >= h* + s at x_n: a valid Verlet list
+      skin_ = s;
+      calls_since_rebuild_ = 0;
     }
     filter_stats_.candidates_rebuilt = true;
   }

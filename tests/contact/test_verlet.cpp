@@ -39,7 +39,8 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
   const double l = 1.0 / n, h = 0.4 * l;
   const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
   for (int rings : {0, 2}) {
-    for (auto bp : {contact::BroadPhase::spatial_hash, contact::BroadPhase::brute_force}) {
+    for (auto bp : {contact::BroadPhase::spatial_hash, contact::BroadPhase::brute_force})
+    for (bool adaptive : {false, true}) {
       std::vector<double> x = contact_test::crumpled_positions(sheet, l, h, 7 + rings);
       std::mt19937 gen(11);
       std::uniform_real_distribution<double> u(-1, 1);
@@ -54,8 +55,10 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
       p.exclude_rings = rings;
       p.broad_phase = bp;
       ContactModel every(sheet, p);
-      p.skin = contact::recommended_skin(h);
+      p.skin = adaptive ? 2 * h : contact::recommended_skin(h);
+      p.adaptive_skin = adaptive;  // then the skin of each list is chosen in [0.5 h*, skin]
       ContactModel skin(sheet, p);
+      double list_skin = p.skin;   // of the list the call finds
       every.set_masses(mass);
       skin.set_masses(mass);
       const int steps = 120;
@@ -74,14 +77,18 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
         skin.add_forces(x.data(), v.data(), fs.data());
         const auto& se = every.stats();
         const auto& ss = skin.stats();
-        BOOST_TEST_CONTEXT("rings " << rings << " broad phase " << static_cast<int>(bp) << " call " << s) {
+        BOOST_TEST_CONTEXT("rings " << rings << " broad phase " << static_cast<int>(bp) << " adaptive " << adaptive
+                                    << " call " << s) {
           BOOST_TEST(ss.broad_phase_rebuilt == (skin.broad_phase_rebuilds() == before + 1));
           if (ss.broad_phase_rebuilt) {
             ++rebuilt_calls;
-            BOOST_TEST((s == 0 || ss.max_displacement > 0.25 * h));
+            BOOST_TEST((s == 0 || ss.max_displacement > 0.5 * list_skin));
           } else {
-            BOOST_TEST(ss.max_displacement <= 0.25 * h);
+            BOOST_TEST(ss.max_displacement <= 0.5 * list_skin);
           }
+          BOOST_TEST(ss.list_skin <= p.skin);
+          BOOST_TEST(ss.list_skin >= (adaptive ? std::min(0.5 * h, p.skin) : p.skin));
+          list_skin = ss.list_skin;
           if (s == 60) BOOST_TEST(ss.broad_phase_rebuilt);
           BOOST_TEST(se.broad_phase_rebuilt);
           // the skin list holds every term within h* + skin of the last rebuild, the every-call
@@ -108,13 +115,68 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
       BOOST_TEST(rebuilt_calls <= steps / 5);   // ... but rarely
       BOOST_TEST(compared_pairs > 100 * steps);
       if (rings == 0 && bp == contact::BroadPhase::spatial_hash)
-        std::printf("[contact] skin 0.5 h*, crumpled sheet moving %d calls: %d rebuilds, %d active pairs per call, "
+        std::printf("[contact] skin %s, crumpled sheet moving %d calls: %d rebuilds, %d active pairs per call, "
                     "stored candidates %zu pt + %zu ee vs %zu + %zu within h*\n",
-                    steps, rebuilt_calls, compared_pairs / steps, skin.stats().stored_point_triangle_candidates,
+                    adaptive ? "adaptive <= 2 h*" : "0.5 h*", steps, rebuilt_calls, compared_pairs / steps, skin.stats().stored_point_triangle_candidates,
                     skin.stats().stored_edge_edge_candidates, every.stats().point_triangle_candidates,
                     every.stats().edge_edge_candidates);
     }
   }
+}
+
+// The adaptive skin on a coarse stack with a thin h* (the stowed membranes' regime: edges
+// ~100 h*, layers 1.5 h* apart): the largest skin l/4 reaches ~16 layers and stores them all; the
+// adaptive list keeps its skin near the layer gap, stores a fraction of that, rebuilds rarely at
+// a slow drift, and gives the same active terms and forces.
+BOOST_AUTO_TEST_CASE(adaptive_skin_stores_the_near_layers_only) {
+  const int n = 6, layers = 20;
+  const double l = 1.0 / n, h = 0.01 * l, gap = 1.5 * h;
+  const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
+  Mesh stack;
+  std::vector<double> x;
+  for (int k = 0; k < layers; ++k) {
+    const int base = stack.num_nodes();
+    for (const auto& q : sheet.positions) {
+      stack.positions.push_back(q);
+      x.insert(x.end(), {q.x() + (k % 2) * 0.37 * l, q.y() + (k % 2) * 0.61 * l, k * gap});
+    }
+    for (const auto& t : sheet.triangles) stack.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  ContactParams p;
+  p.thickness = h;
+  p.stiffness = 1e3;
+  p.damping_ratio = 0;
+  p.skin = 0.25 * l;  // the scene default's largest skin, l_mean / 4
+  ContactModel fixed(stack, p);
+  p.adaptive_skin = true;
+  ContactModel adaptive(stack, p);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> dir(x.size());
+  for (double& q : dir) q = u(gen);
+  std::size_t stored_fixed = 0, stored_adaptive = 0;
+  const int calls = 200;
+  for (int c = 0; c < calls; ++c) {
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.02 * h * dir[i];  // a drift of 0.02 h*/call per axis
+    std::vector<double> ff(x.size(), 0.0), fa(x.size(), 0.0);
+    fixed.add_forces(x.data(), nullptr, ff.data());
+    adaptive.add_forces(x.data(), nullptr, fa.data());
+    BOOST_TEST_CONTEXT("call " << c) {
+      BOOST_TEST((sorted_pairs(fixed) == sorted_pairs(adaptive)));
+      double dmax = 0;
+      for (std::size_t i = 0; i < ff.size(); ++i) dmax = std::max(dmax, std::abs(ff[i] - fa[i]));
+      BOOST_TEST(dmax <= 1e-12 * std::max(max_abs(ff), 1e-300));
+    }
+    stored_fixed += fixed.stats().stored_point_triangle_candidates + fixed.stats().stored_edge_edge_candidates;
+    stored_adaptive += adaptive.stats().stored_point_triangle_candidates + adaptive.stats().stored_edge_edge_candidates;
+  }
+  std::printf("[contact] adaptive skin, %d layers 1.5 h* apart, edges %g h*: stored terms per call %zu (skin l/4) vs %zu "
+              "(adaptive, skin now %.3g h*); rebuilds %ld vs %ld\n",
+              layers, l / h, stored_fixed / calls, stored_adaptive / calls, adaptive.stats().list_skin / h,
+              fixed.broad_phase_rebuilds(), adaptive.broad_phase_rebuilds());
+  BOOST_TEST(stored_adaptive * 4 < stored_fixed);
+  BOOST_TEST(adaptive.stats().list_skin < 2 * gap);
+  BOOST_TEST(adaptive.broad_phase_rebuilds() <= calls / 4);
 }
 
 BOOST_AUTO_TEST_CASE(rebuild_rules) {
