@@ -232,6 +232,9 @@ class ContactModel {
   void move_zones_rigidly(const double* x, double* v, double dt);
   bool settled_by_zone(const int* nodes, double d0);  // the 4 nodes of a candidate pair
   std::vector<double> scratch_velocity_;  // v before the filter (when it acts)
+  int scan_ = -1;                         // the filter's scans of the candidates in this step
+  std::vector<int> changed_scan_;         // #nodes: the scan during or after which the node's step last changed
+  std::vector<int> pt_flag_scan_, ee_flag_scan_;  // per candidate: the last scan that flagged it
   std::vector<std::array<int, 2>> unsafe_;  // (kind 0 pt / 1 ee, candidate index)
   FilterStats filter_stats_;
 };

@@ -244,27 +244,43 @@ Verdict judge(const Quad& q, const double* x, const double* u, double xi, double
 
 }  // namespace
 
+// One scan of the candidates: visit every flagged pair. A verdict is a function of x, xi and the
+// steps of the pair's four nodes alone, so after the first scan of a step a pair is judged again
+// only if it was flagged in the previous scan or one of its nodes' steps has changed since that
+// scan began (touch_step: the impulses, the zones, the stops); the others keep their verdict,
+// unflagged. A step where nothing is flagged costs one full scan, not three.
 template <class Visit>
 void ContactModel::for_each_unsafe(const double* x, const double* u, Visit visit) {
   const double xi = filter_separation_;
+  const int k = ++scan_, prev = k - 1;
+  const int* changed = changed_scan_.data();
+  auto unchanged = [&](int a, int b, int c, int d) {
+    return changed[a] < prev && changed[b] < prev && changed[c] < prev && changed[d] < prev;
+  };
   for (int i = 0; i < static_cast<int>(pt_candidates_.size()); ++i) {
     const PtCandidate& c = pt_candidates_[i];
+    if (k > 0 && pt_flag_scan_[i] != prev && unchanged(c.node, c.tri[0], c.tri[1], c.tri[2])) continue;
     if (step_len_[c.node] == 0 && step_len_[c.tri[0]] == 0 && step_len_[c.tri[1]] == 0 && step_len_[c.tri[2]] == 0)
       continue;
     const Quad q{false, {c.node, c.tri[0], c.tri[1], c.tri[2]}};
     const double l = relative_reach(q, u);
     if (0.9 * distance_lower_bound(q, x) > 0.9 * xi + l) continue;
     const Verdict vd = judge(q, x, u, xi, l);
-    if (vd.flagged) visit(q, vd);
+    if (!vd.flagged) continue;
+    pt_flag_scan_[i] = k;
+    visit(q, vd);
   }
   for (int i = 0; i < static_cast<int>(ee_candidates_.size()); ++i) {
     const EeCandidate& c = ee_candidates_[i];
+    if (k > 0 && ee_flag_scan_[i] != prev && unchanged(c.p[0], c.p[1], c.q[0], c.q[1])) continue;
     if (step_len_[c.p[0]] == 0 && step_len_[c.p[1]] == 0 && step_len_[c.q[0]] == 0 && step_len_[c.q[1]] == 0) continue;
     const Quad q{true, {c.p[0], c.p[1], c.q[0], c.q[1]}};
     const double l = relative_reach(q, u);
     if (0.9 * distance_lower_bound(q, x) > 0.9 * xi + l) continue;
     const Verdict vd = judge(q, x, u, xi, l);
-    if (vd.flagged) visit(q, vd);
+    if (!vd.flagged) continue;
+    ee_flag_scan_[i] = k;
+    visit(q, vd);
   }
 }
 
@@ -336,6 +352,7 @@ void ContactModel::move_zones_rigidly(const double* x, double* v, double dt) {
         l2 += step_[3 * a + d] * step_[3 * a + d];
       }
       step_len_[a] = std::sqrt(l2);
+      changed_scan_[a] = scan_;
     }
     begin = end;
   }
@@ -402,6 +419,10 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
   // the impulse J n alpha_i / m_i on node i, J = m_eff (v_N* - v_N), m_eff = 1 / sum alpha_i^2 / m_i. sum alpha_i = 0 keeps the linear
   // momentum, sum alpha_i x_i = d n (parallel to n) the angular momentum; the kinetic energy
   // falls (an inelastic impulse).
+  scan_ = -1;
+  changed_scan_.assign(n, -2);
+  pt_flag_scan_.assign(pt_candidates_.size(), -2);
+  ee_flag_scan_.assign(ee_candidates_.size(), -2);
   std::vector<double>& before = scratch_velocity_;
   bool copied = false;
   auto remember = [&]() {
@@ -435,6 +456,7 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
           l2 += step_[3 * a + m] * step_[3 * a + m];
         }
         step_len_[a] = std::sqrt(l2);
+        changed_scan_[a] = scan_;
       }
       ++filter_stats_.impulses;
     });
@@ -484,6 +506,7 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
         ++stopped;
         for (int m = 0; m < 3; ++m) v[3 * a + m] = 0, step_[3 * a + m] = 0;
         step_len_[a] = 0;
+        changed_scan_[a] = scan_;
       }
     });
     filter_stats_.frozen_nodes += stopped;

@@ -165,6 +165,45 @@ std::vector<std::pair<int, int>> intersecting_triangle_pairs(const Mesh& mesh, c
   return find_self_intersections(mesh, x, max_pairs).pairs;
 }
 
+IntersectionMonitor::IntersectionMonitor(const Mesh& mesh, double margin) : mesh_(mesh), margin_(margin) {
+  if (!(std::isfinite(margin) && margin > 0))
+    throw std::invalid_argument("IntersectionMonitor: margin must be finite and > 0 (got " + std::to_string(margin) + ")");
+}
+
+IntersectionReport IntersectionMonitor::check(const double* x, std::size_t max_pairs) {
+  const Prepared p = prepare(mesh_, x, "IntersectionMonitor::check");
+  const std::size_t n3 = 3 * static_cast<std::size_t>(mesh_.num_nodes());
+  double moved = std::numeric_limits<double>::infinity();
+  if (x_rebuild_.size() == n3) {
+    moved = 0;
+    for (std::size_t i = 0; i < n3; ++i) moved = std::max(moved, std::abs(x[i] - x_rebuild_[i]));
+  }
+  if (!(moved <= 0.5 * margin_)) {  // rebuild at x: the pairs whose boxes inflated by margin / 2 overlap
+    pairs_.clear();
+    std::vector<Box> boxes = make_boxes(p, 0.5 * margin_);
+    CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
+      const int s = std::min(a.info(), b.info()), t = std::max(a.info(), b.info());
+      if (!share_node(mesh_.triangles[s], mesh_.triangles[t])) pairs_.emplace_back(s, t);
+    });
+    std::sort(pairs_.begin(), pairs_.end());
+    x_rebuild_.assign(x, x + n3);
+    ++rebuilds_;
+  }
+  IntersectionReport report;
+  report.degenerate_triangles = p.degenerate;
+  for (const auto& [s, t] : pairs_) {
+    if (!CGAL::do_overlap(p.bbox[s], p.bbox[t])) continue;
+    ++report.candidate_pairs;
+    if (!intersect(p.primitive[s], p.primitive[t])) continue;
+    report.pairs.emplace_back(s, t);
+    if (max_pairs > 0 && report.pairs.size() >= max_pairs) {
+      report.truncated = true;
+      break;
+    }
+  }
+  return report;
+}
+
 ClosestPair closest_nonadjacent_pair(const Mesh& mesh, const double* x, double search_radius) {
   if (!(std::isfinite(search_radius) && search_radius >= 0.0))
     throw std::invalid_argument("closest_nonadjacent_pair: search_radius must be finite and >= 0 (got " +

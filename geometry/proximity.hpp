@@ -41,6 +41,30 @@ IntersectionReport find_self_intersections(const Mesh& mesh, const double* x,
 std::vector<std::pair<int, int>> intersecting_triangle_pairs(const Mesh& mesh, const double* x,
                                                              std::size_t max_pairs = 100);
 
+// The exact test of find_self_intersections on every step of a run, at a fraction of its cost:
+// a list of the non-adjacent pairs whose boxes, inflated by margin / 2 on every side, overlap at
+// the positions X of the list's last rebuild (CGAL::box_self_intersection_d), rebuilt once some
+// node has moved more than margin / 2 along some axis since X. Complete: a triangle's box at x
+// lies within its box at X inflated by D = max_i |x_i - X_i|_inf, so a pair whose boxes overlap
+// at x overlapped at X inflated by D <= margin / 2 and is in the list; a pair whose boxes do not
+// overlap at x cannot intersect. Of the listed pairs those with overlapping boxes at x are tested
+// by CGAL::do_intersect (exact predicates). The same answers as find_self_intersections (up to
+// which pairs are kept beyond max_pairs); independent of the contact model's own lists.
+class IntersectionMonitor {
+ public:
+  IntersectionMonitor(const Mesh& mesh, double margin);  // margin [m] > 0
+  IntersectionReport check(const double* x, std::size_t max_pairs = 100);
+  long rebuilds() const { return rebuilds_; }
+  std::size_t stored_pairs() const { return pairs_.size(); }
+
+ private:
+  const Mesh& mesh_;
+  double margin_;
+  std::vector<double> x_rebuild_;
+  std::vector<std::pair<int, int>> pairs_;
+  long rebuilds_ = 0;
+};
+
 struct ClosestPair {
   double distance;  // [m]; +infinity if no non-adjacent pair lies within the search radius
   int first = -1;   // triangle indices, first < second (-1 if none)

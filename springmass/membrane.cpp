@@ -131,8 +131,16 @@ Membrane::Membrane(const geometry::Mesh& mesh, const mechanics::MembraneModel& m
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) fr.a_inv[3 * i + j] = g.a_inv(i, j);
     fr.rest_length = g.L;
+    for (int k = 0; k < 3; ++k) {
+      fr.half_inv_rest_sq[k] = 0.5 / (g.L[k] * g.L[k]);
+      fr.inv_rest[k] = 1 / g.L[k];
+    }
     fr.area = g.area;
     fr.volume = g.area * t;
+    for (int k = 0; k < 3; ++k) {
+      fr.volume_inv_rest_sq[k] = fr.volume / (g.L[k] * g.L[k]);
+      fr.volume_inv_rest[k] = fr.volume / g.L[k];
+    }
     fr.e1 = {g.e1.x(), g.e1.y(), g.e1.z()};
     fr.e2 = {g.e2.x(), g.e2.y(), g.e2.z()};
   }
@@ -177,12 +185,11 @@ void Membrane::add_forces_tension_field(const double* x, double* f) const {
     double q[3], l[3], e[3];
     for (int k = 0; k < 3; ++k) {
       q[k] = dot(d[k], d[k]);
-      const double L = fr.rest_length[k];
       if constexpr (S == mechanics::StrainMeasure::green) {
-        e[k] = (q[k] - L * L) / (2 * L * L);
+        e[k] = q[k] * fr.half_inv_rest_sq[k] - 0.5;  // (l^2 - L^2) / (2 L^2)
       } else {
         l[k] = std::sqrt(q[k]);
-        e[k] = (l[k] - L) / L;
+        e[k] = l[k] * fr.inv_rest[k] - 1;  // (l - L) / L
       }
     }
     const auto& ai = fr.a_inv;
@@ -195,11 +202,10 @@ void Membrane::add_forces_tension_field(const double* x, double* f) const {
     double c[3];
     for (int k = 0; k < 3; ++k) {
       const double qk = ai[k] * stress[0] + ai[3 + k] * stress[1] + ai[6 + k] * stress[2];  // A^{-T} S
-      const double L = fr.rest_length[k];
       if constexpr (S == mechanics::StrainMeasure::green) {
-        c[k] = fr.volume * qk / (L * L);
+        c[k] = fr.volume_inv_rest_sq[k] * qk;  // V qk / L^2
       } else {
-        c[k] = fr.volume * qk / (L * l[k]);
+        c[k] = fr.volume_inv_rest[k] * qk / l[k];  // V qk / (L l)
       }
     }
     scatter(h.nodes, c, d, f);

@@ -31,6 +31,11 @@ struct ElementFrame {
   double area = 0;                    // A_e [m^2]
   double volume = 0;                  // V = A_e t [m^3]
   std::array<double, 3> e1, e2;       // orthonormal in-plane reference frame (e1 along edge 0)
+  // Reciprocals for the tension-field kernel (divisions out of the element loop):
+  std::array<double, 3> half_inv_rest_sq;   // 1 / (2 L_k^2) [1/m^2]
+  std::array<double, 3> inv_rest;           // 1 / L_k [1/m]
+  std::array<double, 3> volume_inv_rest_sq;  // V / L_k^2 [m]
+  std::array<double, 3> volume_inv_rest;    // V / L_k [m^2]
 };
 
 // State of one element at a configuration, in its local reference frame.

@@ -8,6 +8,7 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -205,6 +206,38 @@ BOOST_AUTO_TEST_CASE(tube_pushed_through_itself) {
   BOOST_TEST_MESSAGE("pushed open tube: " << found.size() << " pairs, brute force " << brute.size());
   BOOST_TEST(!brute.empty());
   BOOST_TEST((std::set<std::pair<int, int>>(found.begin(), found.end()) == brute));
+}
+
+// The monitor of every step gives the answers of find_self_intersections at every state of a
+// motion that pushes a closed tube's upper half down through its lower half and back, in steps
+// of 0.01 r and with a jump of 0.3 r (beyond its margin), rebuilding its list rarely.
+BOOST_AUTO_TEST_CASE(intersection_monitor_equals_the_full_test_along_a_motion) {
+  const double r = 0.06;
+  const Mesh m = geometry::make_tube(r, 0.3, 0.015, 2, true);
+  std::vector<double> x0(3 * m.num_nodes());
+  for (int i = 0; i < m.num_nodes(); ++i)
+    for (int k = 0; k < 3; ++k) x0[3 * i + k] = m.positions[i][k];
+  geometry::IntersectionMonitor monitor(m, 0.1 * r);
+  int states_with = 0, calls = 0;
+  for (int s = 0; s <= 300; ++s) {
+    const double down = (s <= 150 ? s : 300 - s) * 0.01 * r + (s == 200 ? 0.3 * r : 0.0);
+    std::vector<double> x = x0;
+    for (int i = 0; i < m.num_nodes(); ++i)
+      if (x0[3 * i + 1] > 1e-12) x[3 * i + 1] -= down, x[3 * i + 2] += 0.05 * down;
+    const auto full = geometry::find_self_intersections(m, x.data(), 0);
+    const auto mon = monitor.check(x.data(), 0);
+    ++calls;
+    std::vector<std::pair<int, int>> got = mon.pairs;
+    std::sort(got.begin(), got.end());
+    BOOST_TEST_CONTEXT("state " << s << ", down " << down / r << " r") { BOOST_TEST((got == full.pairs)); }
+    states_with += !full.pairs.empty();
+  }
+  BOOST_TEST_MESSAGE("monitor: " << states_with << " of " << calls << " states intersect; " << monitor.rebuilds()
+                                 << " rebuilds, " << monitor.stored_pairs() << " stored pairs");
+  BOOST_TEST(states_with > 100);
+  BOOST_TEST(states_with < calls);
+  BOOST_TEST(monitor.rebuilds() < calls / 3);
+  BOOST_CHECK_THROW(geometry::IntersectionMonitor(m, 0.0), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_CASE(timing_10k_and_100k_triangles) {
