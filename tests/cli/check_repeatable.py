@@ -2,7 +2,7 @@
 
 Runs one gas-coupled scene with self-contact (the one-fold tube of the main job: gas inflow, velcro
 opening, contact in the fold, DXF output) twice for a few hundred steps and compares every output
-file byte for byte; summary.json may differ only in the wall time. A short run: the point is that
+file byte for byte; summary.json may differ only in the wall times (*wall_time_s). A short run: the point is that
 nothing (thread scheduling, uninitialised memory, hash order, time stamps) makes two runs differ."""
 import csv
 import json
@@ -40,20 +40,25 @@ rows = list(csv.DictReader(open(os.path.join(dirs[0], "history.csv"))))
 assert max(int(r["contact_pairs"]) for r in rows) > 0, "no contact in the run"
 assert float(rows[-1]["p_gauge_c0"]) > 0, "no gas pressure in the run"
 
-wall_keys = {"wall_time_s"}  # the only output that is a measurement of the machine
+# The outputs that measure the machine: wall_time_s and the per-part times (*_wall_time_s, e.g.
+# contact_wall_time_s); nothing else may differ.
+def wall_keys(summary):
+    return {k for k in summary if k == "wall_time_s" or k.endswith("_wall_time_s")}
+
+
 for name in a:
     x = open(os.path.join(dirs[0], name), "rb").read()
     y = open(os.path.join(dirs[1], name), "rb").read()
     if name == "summary.json":
         sx, sy = json.loads(x), json.loads(y)
-        assert wall_keys <= set(sx), sorted(sx)
-        for k in wall_keys:
+        assert "wall_time_s" in sx and wall_keys(sx) == wall_keys(sy), sorted(sx)
+        for k in wall_keys(sx):
             sx.pop(k), sy.pop(k)
         assert json.dumps(sx, sort_keys=True) == json.dumps(sy, sort_keys=True), \
             [k for k in sx if sx.get(k) != sy.get(k)]
-        # and byte for byte apart from the wall-time line
-        lx = [l for l in x.splitlines() if b'"wall_time_s"' not in l]
-        ly = [l for l in y.splitlines() if b'"wall_time_s"' not in l]
+        # and byte for byte apart from the wall-time lines
+        lx = [l for l in x.splitlines() if b'wall_time_s"' not in l]
+        ly = [l for l in y.splitlines() if b'wall_time_s"' not in l]
         assert lx == ly, name
     else:
         assert x == y, f"{name} differs between two runs of the same scene"
