@@ -27,6 +27,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_package(OpenMP REQUIRED COMPONENTS CXX)  # the kernels' threads (mechanics/parallel.hpp)
 find_package(CGAL REQUIRED)  # exact triangle-triangle intersection of folded meshes
 # dxflib ships no CMake config on Debian.
 find_path(DXFLIB_INCLUDE_DIR dl_dxf.h PATH_SUFFIXES dxflib REQUIRED)

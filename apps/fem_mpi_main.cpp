@@ -9,6 +9,7 @@
 #include "apps/model.hpp"
 #include "verification/exact/hencky_summary.hpp"
 #include "fem_reference/distributed_solver.hpp"
+#include "mechanics/parallel.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -28,12 +29,15 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", out_dir, "output directory")->required();
   app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_flag("--allow-large", limits.allow_large, "run a scene above the memory or step limits");
+  int threads = 1;  // one per rank: the ranks are the parallelism
+  app.add_option("--threads", threads, "threads per rank of the kernels (0 = every core; default 1)")->check(CLI::Range(0, 1024));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = root ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 1);
     return rc == 0 ? 0 : 2;
   }
+  mechanics::set_threads(threads);
   try {
     // validated (model, solver, time step) before DIR exists
     const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene(scene_path), limits);
@@ -48,7 +52,8 @@ int main(int argc, char** argv) {
     if (root) {  // the final positions at 17 digits (case fem_mpi compares them node by node)
       std::ofstream pos(std::filesystem::path(out_dir) / "positions.csv");
       pos << "node,x,y,z\n" << std::setprecision(17);
-      const std::vector<double>& x = result.final_positions;
+      // in the user's numbering (the mesh as generated or read), like every file
+      const std::vector<double> x = geometry::node_data_to_user(result.final_positions, 3, model.numbering);
       for (std::size_t i = 0; 3 * i < x.size(); ++i) pos << i << "," << x[3 * i] << "," << x[3 * i + 1] << "," << x[3 * i + 2] << "\n";
     }
     if (!result.complete) {

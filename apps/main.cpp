@@ -7,6 +7,7 @@
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
 #include "apps/scene.hpp"
+#include "mechanics/parallel.hpp"
 #include "verification/case.hpp"
 #include "verification/exact/hencky_summary.hpp"
 
@@ -38,6 +39,15 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--allow-large", limits.allow_large, allow_large_help);
 
+  // Threads of the kernels (mechanics/parallel.hpp): results are bit-identical for any count.
+  int threads = 0;
+  long parallel_min = mechanics::parallel_min();
+  const char* threads_help = "threads of the membrane, pressure, volume and node-update kernels (0 = every core); "
+                             "the results are the same bytes for any count";
+  const char* parallel_min_help = "smallest loop (elements, nodes) run on several threads (0 = every loop)";
+  run->add_option("--threads", threads, threads_help)->check(CLI::Range(0, 1024));
+  run->add_option("--parallel-min", parallel_min, parallel_min_help)->check(CLI::NonNegativeNumber);
+
   auto* mesh_cmd = app.add_subcommand("mesh", "reference and folded meshes: .msh v4.1, .vtu, summary.json");
   mesh_cmd->add_option("scene", scene_path, "scene file (JSON) with a mesh section (and a fold section)")->required();
   mesh_cmd->add_option("-o,--output", out_dir, "output directory")->required();
@@ -63,6 +73,8 @@ int main(int argc, char** argv) {
   verify->add_flag("--quiet", quiet, "no progress on stderr");
   std::string part;
   verify->add_option("--part", part, "run one part of a case that runs in parts (cases/<id>/ctest_parts.txt)");
+  verify->add_option("--threads", threads, threads_help)->check(CLI::Range(0, 1024));
+  verify->add_option("--parallel-min", parallel_min, parallel_min_help)->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);
@@ -71,6 +83,8 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  mechanics::set_threads(threads);
+  mechanics::set_parallel_min(parallel_min);
   try {
     if (*run) {
       // Everything is validated (model, solver, time step) before DIR exists.

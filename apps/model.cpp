@@ -44,7 +44,7 @@ void resolve_parts(Model& m) {
         throw SceneError(sc.file, key, "the mesh has no element group \"" + g + "\" (it has: " + names_of(m.mesh.element_groups) + ")");
       for (int t : it->second) {
         if (part[t] >= 0 && part[t] != static_cast<int>(k))
-          throw SceneError(sc.file, key, "element group \"" + g + "\" shares triangle " + std::to_string(t) + " with part \"" +
+          throw SceneError(sc.file, key, "element group \"" + g + "\" shares triangle " + std::to_string(m.numbering.to_user_triangle(t)) + " with part \"" +
                                              sc.parts[part[t]].name + "\": every triangle belongs to one part");
         part[t] = static_cast<int>(k);
       }
@@ -54,7 +54,7 @@ void resolve_parts(Model& m) {
   if (unclaimed > 0)
     throw SceneError(sc.file, "parts", std::to_string(unclaimed) + " of " + std::to_string(n_tri) +
                                            " triangles belong to no part (first: triangle " +
-                                           std::to_string(std::find(part.begin(), part.end(), -1) - part.begin()) + ")");
+                                           std::to_string(m.numbering.to_user_triangle(static_cast<int>(std::find(part.begin(), part.end(), -1) - part.begin()))) + ")");
   m.membrane.element_part = std::move(part);
   m.membrane.material = sc.parts[0].material;
 }
@@ -260,6 +260,12 @@ Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   m.limits = limits;
   m.mesh = build_mesh(scene.mesh, scene.file, limits);
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
+  // Once, for every solver: the nodes along a Hilbert curve, the triangles sorted (issue #17).
+  if (scene.node_order == "hilbert") {
+    m.numbering = geometry::hilbert_numbering(m.mesh);
+    m.mesh = geometry::renumbered(m.mesh, m.numbering);
+    m.initial_positions = geometry::to_solver_order(m.initial_positions, m.numbering);
+  }
   resolve_parts(m);
   resolve_supports(m);
   resolve_body_forces(m);

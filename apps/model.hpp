@@ -8,6 +8,7 @@
 #include "apps/guards.hpp"
 #include "apps/scene.hpp"
 #include "geometry/mesh.hpp"
+#include "geometry/renumber.hpp"
 #include "mechanics/follower_pressure.hpp"
 #include "mechanics/material.hpp"
 
@@ -37,9 +38,15 @@ struct BodyForce {
   bool active(double t) const { return t >= start_time && t < end_time; }
 };
 
+// Numbering: the mesh of a model is in the SOLVERS' numbering (solver.node_order: "hilbert" by
+// default, geometry/renumber.hpp), and so is everything resolved from it (groups, loads, held
+// dofs, point masses, hinges, contact) and every in-process array (RunResult::final_positions,
+// the observers' views). Files are written in the user's numbering (the generated or read mesh's):
+// `numbering` maps between the two.
 struct Model {
   Scene scene;                                   // the scene as read; contact.skin/stiffness as given
-  geometry::Mesh mesh;                           // reference (rest lengths, masses)
+  geometry::Mesh mesh;                           // reference (rest lengths, masses), solver numbering
+  geometry::Numbering numbering;                 // solver <-> user indices (identity for node_order "input")
   std::vector<geometry::Vec3> initial_positions; // x_0: the folded state (or the reference)
   mechanics::MembraneModel membrane;             // strain, wrinkling and each element's part material
   std::vector<std::string> part_names;           // per part

@@ -51,7 +51,15 @@ void SolverAdapter::write_serial_state(const std::string& file, const Model& mod
       vel.values.push_back(v.velocity(d));
       acc.values.push_back(v.acceleration(d));
     }
-  geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, {disp, vel, acc}, cell_fields(v.x));
+  // In the user's numbering (Model::numbering): the solvers' order stays inside the solvers.
+  const geometry::Numbering& num = model.numbering;
+  std::vector<geometry::VtuField> cells = cell_fields(v.x);
+  if (!num.identity()) {
+    for (geometry::VtuField* f : {&disp, &vel, &acc}) f->values = geometry::node_data_to_user(f->values, 3, num);
+    for (geometry::VtuField& f : cells) f.values = geometry::triangle_data_to_user(f.values, f.components, num);
+  }
+  geometry::write_vtu(file, geometry::positions_to_user(model.mesh.positions, num),
+                      geometry::triangles_to_user(model.mesh.triangles, num), {disp, vel, acc}, cells);
 }
 
 namespace {
@@ -178,6 +186,7 @@ class RunLoop {
     }
     summary_["nodes"] = model_.mesh.num_nodes();
     summary_["triangles"] = model_.mesh.num_triangles();
+    summary_["node_order"] = sc_.node_order;  // the solvers' numbering; files are in the user's
     summary_["damping_alpha"] = sc_.damping_alpha;
     summary_["complete"] = false;
     summary_["status"] = "running";
@@ -354,7 +363,7 @@ class RunLoop {
     if (sc_.output.dxf && root_) {
       std::vector<geometry::Vec3> p(model_.mesh.num_nodes());
       for (int i = 0; i < model_.mesh.num_nodes(); ++i) p[i] = {v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]};
-      dxf_layers_.emplace_back(geometry::state_layer_name(states_, v.time), std::move(p));
+      dxf_layers_.emplace_back(geometry::state_layer_name(states_, v.time), geometry::positions_to_user(p, model_.numbering));
     }
     ++states_;
   }
@@ -431,7 +440,8 @@ class RunLoop {
       for (int c = 0; c < 3; ++c)
         s["displacement_" + p.first + "_" + std::string(1, char('x' + c))] = xf[3 * p.second + c] - model_.mesh.positions[p.second][c];
     if (sc_.output.dxf && root_ && !dxf_layers_.empty()) {
-      geometry::write_dxf((fs::path(dir_) / "states.dxf").string(), model_.mesh.triangles, dxf_layers_);
+      geometry::write_dxf((fs::path(dir_) / "states.dxf").string(),
+                          geometry::triangles_to_user(model_.mesh.triangles, model_.numbering), dxf_layers_);
       s["dxf_layers"] = dxf_layers_.size();
     }
     // An annotation (e.g. the exact Hencky deflection) that fails must not lose the run it annotates.

@@ -405,6 +405,9 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     Section m = top.section("solver");
     sc.energy_error_limit = m.number("energy_error_limit", 0.1);
     require_positive(m, "energy_error_limit", sc.energy_error_limit);
+    sc.node_order = m.text("node_order", "hilbert");
+    if (sc.node_order != "hilbert" && sc.node_order != "input")
+      m.fail("node_order", "must be \"hilbert\" or \"input\", got \"" + sc.node_order + "\"");
     m.finish();
   }
   top.finish();

@@ -144,6 +144,9 @@ struct Scene {
   std::vector<BodyForceSpec> body_forces;  // "gravity" first, then "body_forces"
   double damping_alpha = 0;       // mass-proportional damping c = alpha m [1/s]
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
+  // The solvers' node order (issue #17): "hilbert" (nodes along a Hilbert curve, triangles sorted;
+  // outputs in the user's numbering) or "input" (the mesh's own numbering).
+  std::string node_order = "hilbert";
   TimeSpec time;
   OutputSpec output;
 };

@@ -1,6 +1,6 @@
 # Benchmarks (timed figures never go into pass/fail tests).
 add_executable(bench_springmass bench_springmass.cpp)
-target_link_libraries(bench_springmass PRIVATE springmass geometry)
+target_link_libraries(bench_springmass PRIVATE springmass mechanics geometry)
 
 add_executable(bench_gas bench_gas.cpp)
 target_link_libraries(bench_gas PRIVATE inflate_driver gas)

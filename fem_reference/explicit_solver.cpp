@@ -30,8 +30,8 @@ void ExplicitSolver::step(const std::function<void(const mechanics::StepView&)>*
   std::vector<double>& f_int = cd_.f_int();
   std::vector<double>& f_ext = cd_.f_ext();
   const double* x = cd_.positions().data();
-  std::fill(f_int.begin(), f_int.end(), 0.0);
-  std::fill(f_ext.begin(), f_ext.end(), 0.0);
+  mechanics::parallel_fill(f_int.data(), static_cast<long>(f_int.size()), 0.0);
+  mechanics::parallel_fill(f_ext.data(), static_cast<long>(f_ext.size()), 0.0);
   model_.add_internal_forces(x, f_int.data());
   for (const auto& [load, p] : loads_)
     if (p != 0) load->add_forces(p, x, f_ext.data());

@@ -5,6 +5,7 @@
 // papers/fem_reference.md).
 #include "fem_reference/membrane_fe.hpp"
 
+#include "mechanics/parallel.hpp"
 #include "mechanics/tension_field.hpp"
 
 #include <deal.II/base/exceptions.h>
@@ -55,6 +56,7 @@ struct MembraneFE::Impl {
   dealii::DoFHandler<dim, spacedim> dof_handler;
   std::vector<int> dof_to_flat;  // global DoF -> 3*node + component
   std::vector<Cell> cells;
+  mechanics::ScatterSchedule schedule;  // coloured cell blocks (mechanics/parallel.hpp)
   std::vector<double> masses;
   mechanics::MembraneModel model;
   std::vector<mechanics::PlaneStress> d;  // per part
@@ -281,16 +283,21 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
     omega2_max = std::max(omega2_max, lmax / m_share);
   }
   d.dt_bound = 2.0 / std::sqrt(omega2_max);
+  d.schedule = mechanics::make_scatter_schedule(mesh.triangles);
 }
 
 MembraneFE::~MembraneFE() = default;
 MembraneFE::MembraneFE(MembraneFE&&) noexcept = default;
 MembraneFE& MembraneFE::operator=(MembraneFE&&) noexcept = default;
 
+// Over the coloured cell blocks: threads, and the same sums for any thread count.
 void MembraneFE::add_internal_forces(const double* x, double* f) const {
   const Impl& d = *impl_;
+  const Impl::Cell* cells = d.cells.data();
+  d.schedule.run([&](int begin, int end) {
   double F[3][2], e[3], S[3];
-  for (const Impl::Cell& c : d.cells) {
+  for (int ci = begin; ci < end; ++ci) {
+    const Impl::Cell& c = cells[ci];
     Impl::kinematics(c, x, F, e);
     d.stress(c.part, e, S, nullptr);
     // P = F S (3x2), f_a = -V P g_a (Eq FE-3)
@@ -304,18 +311,23 @@ void MembraneFE::add_internal_forces(const double* x, double* f) const {
       for (int i = 0; i < 3; ++i) fa[i] -= c.volume * (P[i][0] * c.g[a][0] + P[i][1] * c.g[a][1]);
     }
   }
+  });
 }
 
 double MembraneFE::strain_energy(const double* x) const {
   const Impl& d = *impl_;
-  double F[3][2], e[3], S[3], w_cell;
-  double w = 0;
-  for (const Impl::Cell& c : d.cells) {
-    Impl::kinematics(c, x, F, e);
-    d.stress(c.part, e, S, &w_cell);
-    w += c.volume * w_cell;
-  }
-  return w;
+  const Impl::Cell* cells = d.cells.data();
+  return mechanics::blocked_sum<double>(static_cast<long>(d.cells.size()), mechanics::kBlock, [&](long b, long end) {
+    double F[3][2], e[3], S[3], w_cell;
+    double w = 0;
+    for (long ci = b; ci < end; ++ci) {
+      const Impl::Cell& c = cells[ci];
+      Impl::kinematics(c, x, F, e);
+      d.stress(c.part, e, S, &w_cell);
+      w += c.volume * w_cell;
+    }
+    return w;
+  });
 }
 
 void MembraneFE::element_tangents(const double* x, const ElementMatrixSink& sink, double slack_fraction) const {

@@ -16,7 +16,8 @@ struct Face {
 }  // namespace
 
 void PressureLoad::add_forces(double p, const double* x, double* f) const {
-  mechanics::add_pressure_forces(surface_, p, x, f);  // Eq FE-5
+  mechanics::add_pressure_forces(surface_.triangles, schedule_, p, x, f);  // Eq FE-5
+  mechanics::add_lid_pressure_forces(surface_.lids, p, x, f);
 }
 
 void PressureLoad::element_tangents(double p, const double* x, const ElementMatrixSink& sink) const {

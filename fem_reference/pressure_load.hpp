@@ -17,7 +17,7 @@ namespace fem_reference {
 class PressureLoad {
  public:
   // triangles: the loaded faces (node index triples, oriented: n2 points to where p pushes).
-  explicit PressureLoad(std::vector<std::array<int, 3>> triangles) { surface_.triangles = std::move(triangles); }
+  explicit PressureLoad(std::vector<std::array<int, 3>> triangles) : surface_{std::move(triangles), {}} {}
   // With lids (geometry::Lid rings, oriented outward): their fans close the surface; their load is
   // geometry::add_lid_volume_gradient. The explicit solver uses it; element_tangents throws
   // (no lid tangent yet).
@@ -25,7 +25,8 @@ class PressureLoad {
       : surface_{std::move(triangles), std::move(lids)} {}
   explicit PressureLoad(mechanics::LoadSurface surface) : surface_(std::move(surface)) {}
 
-  // f += p_gauge * dV/dx; x, f: #nodes*3 [m], [N]; p_gauge [Pa].
+  // f += p_gauge * dV/dx; x, f: #nodes*3 [m], [N]; p_gauge [Pa]. On threads (coloured blocks of
+  // the faces, mechanics/parallel.hpp): the same sums for any thread count.
   void add_forces(double p_gauge, const double* x, double* f) const;
   // Element matrices of K_p = -df/dx (9x9 per face, not symmetric) [N/m].
   void element_tangents(double p_gauge, const double* x, const ElementMatrixSink& sink) const;
@@ -37,6 +38,7 @@ class PressureLoad {
 
  private:
   mechanics::LoadSurface surface_;
+  mechanics::ScatterSchedule schedule_ = mechanics::make_scatter_schedule(surface_.triangles);  // after surface_
 };
 
 }  // namespace fem_reference

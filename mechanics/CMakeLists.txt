@@ -1,6 +1,6 @@
 # What both solvers share (README "Layout"): the material law and the membrane model, the tension
 # field, the central-difference integrator and its energy book, the follower pressure, the hinge
 # law and drive, kinetic damping and the steady-state rule. Depends on geometry only.
-add_library(mechanics STATIC material.cpp central_difference.cpp follower_pressure.cpp hinge_law.cpp hinge_drive.cpp)
+add_library(mechanics STATIC material.cpp central_difference.cpp follower_pressure.cpp hinge_law.cpp hinge_drive.cpp parallel.cpp)
 target_include_directories(mechanics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mechanics PUBLIC geometry Eigen3::Eigen PRIVATE GSL::gsl)
+target_link_libraries(mechanics PUBLIC geometry Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE GSL::gsl)

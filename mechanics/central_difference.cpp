@@ -72,7 +72,13 @@ void CentralDifference::set_body_force(std::vector<double> f) {
 }
 
 void CentralDifference::update_velocities(bool use_extra) {
-  for (std::size_t i = 0; i < f_body_.size(); ++i) f_ext_[i] += f_body_[i];
+  if (!f_body_.empty()) {
+    double* fe = f_ext_.data();
+    const double* fb = f_body_.data();
+    parallel_blocks(static_cast<long>(f_body_.size()), 8 * kBlock, [&](long b, long e) {
+      for (long i = b; i < e; ++i) fe[i] += fb[i];
+    });
+  }
   const bool start = !started_ || restart_, first = !started_;
   StepSums s = central_difference_velocities(
       x_.size(), f_int_.data(), f_ext_.data(), use_extra ? f_extra_.data() : nullptr, inv_mass_.data(),
@@ -124,7 +130,12 @@ StepView CentralDifference::view() const {
 }
 
 void CentralDifference::update_positions() {
-  for (std::size_t i = 0; i < x_.size(); ++i) x_[i] += dt_ * v_new_[i];
+  double* x = x_.data();
+  const double* v = v_new_.data();
+  const double dt = dt_;
+  parallel_blocks(static_cast<long>(x_.size()), 8 * kBlock, [&](long b, long e) {
+    for (long i = b; i < e; ++i) x[i] += dt * v[i];
+  });
   std::swap(v_old_, v_new_);
   time_ += dt_;
   ++step_;

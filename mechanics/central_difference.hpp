@@ -13,6 +13,8 @@
 // Start: x_0 = the given (folded) configuration, v_0 = 0, x_{-1} = x_0 + dt^2/2 F_0/m, i.e.
 // v_{-1/2} = -dt/2 F_0/m.
 
+#include "mechanics/parallel.hpp"
+
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -64,22 +66,36 @@ struct StepSums {
   double ext_old = 0, ext_new = 0;          // F_ext,n . v_{n-+1/2} [W]
   double extra_old = 0, extra_new = 0;      // F_extra,n . v_{n-+1/2} [W]
   double damping_old = 0, damping_new = 0;  // sum m v_n . v_{n-+1/2} (x alpha: the damping power) [W s]
+  StepSums& operator+=(const StepSums& o) {
+    kinetic2 += o.kinetic2;
+    kinetic2_balance += o.kinetic2_balance;
+    ext_old += o.ext_old;
+    ext_new += o.ext_new;
+    extra_old += o.extra_old;
+    extra_new += o.extra_new;
+    damping_old += o.damping_old;
+    damping_new += o.damping_new;
+    return *this;
+  }
 };
 
 // The per-dof kernel of Eq 11 over dofs [0, ndof): v_new = keep v_old + gain F/m (0 on held dofs,
 // inv_mass = 0), F = f_int + f_ext + f_extra (f_extra may be null); mass_of_dof(i) [kg]. With
 // start = true, v_old is first set to the start of the corrected Eq 12, -dt/2 F/m.
+// On threads in blocks of 3 kBlock dofs, the sums reduced in block order (mechanics::blocked_sum):
+// the same for any thread count.
 template <class MassOfDof>
 StepSums central_difference_velocities(std::size_t ndof, const double* f_int, const double* f_ext,
                                        const double* f_extra, const double* inv_mass, MassOfDof mass_of_dof,
                                        double* v_old, double* v_new, double dt, double alpha, bool start) {
-  if (start)
-    for (std::size_t i = 0; i < ndof; ++i)
-      v_old[i] = -0.5 * dt * (f_int[i] + f_ext[i] + (f_extra ? f_extra[i] : 0.0)) * inv_mass[i];
   const double beta = 0.5 * alpha * dt;
   const double keep = (1 - beta) / (1 + beta), gain = dt / (1 + beta);
+  return blocked_sum<StepSums>(static_cast<long>(ndof), 3 * kBlock, [&](long begin, long end) {
+  if (start)
+    for (long i = begin; i < end; ++i)
+      v_old[i] = -0.5 * dt * (f_int[i] + f_ext[i] + (f_extra ? f_extra[i] : 0.0)) * inv_mass[i];
   StepSums s;
-  for (std::size_t i = 0; i < ndof; ++i) {
+  for (long i = begin; i < end; ++i) {
     const double im = inv_mass[i];
     const double fe = f_extra ? f_extra[i] : 0.0;
     const double vn = keep * v_old[i] + gain * (f_int[i] + f_ext[i] + fe) * im;  // Eq 11
@@ -96,6 +112,7 @@ StepSums central_difference_velocities(std::size_t ndof, const double* f_int, co
     s.damping_new += m * vmid * v_new[i];
   }
   return s;
+  });
 }
 
 // Books one step's sums [J]: kinetic energies at t_n, and the works and dissipation of the step

@@ -4,10 +4,13 @@
 
 namespace mechanics {
 
-void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, double p_gauge,
-                         const double* x, double* f) {
+namespace {
+
+// Triangles [begin, end).
+inline void pressure_range(const std::array<int, 3>* tris, int begin, int end, double p_gauge, const double* x, double* f) {
   const double s = p_gauge / 6.0;  // (p/3) * (1/2)|cross| per node
-  for (const auto& t : triangles) {
+  for (int i = begin; i < end; ++i) {
+    const std::array<int, 3>& t = tris[i];
     const double* x0 = x + 3 * t[0];
     const double* x1 = x + 3 * t[1];
     const double* x2 = x + 3 * t[2];
@@ -23,6 +26,19 @@ void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, doubl
   }
 }
 
+}  // namespace
+
+void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, double p_gauge,
+                         const double* x, double* f) {
+  pressure_range(triangles.data(), 0, static_cast<int>(triangles.size()), p_gauge, x, f);
+}
+
+void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, const ScatterSchedule& schedule,
+                         double p_gauge, const double* x, double* f) {
+  const std::array<int, 3>* t = triangles.data();
+  schedule.run([&](int b, int e) { pressure_range(t, b, e, p_gauge, x, f); });
+}
+
 void add_lid_pressure_forces(const std::vector<std::vector<int>>& lids, double p_gauge, const double* x, double* f) {
   for (const auto& ring : lids) geometry::add_lid_volume_gradient(ring, p_gauge, x, f);
 }
@@ -33,8 +49,15 @@ void add_pressure_forces(const LoadSurface& surface, double p_gauge, const doubl
 }
 
 double enclosed_volume(const std::vector<std::array<int, 3>>& triangles, const double* x) {
-  double v = 0;
-  for (const auto& t : triangles) v += geometry::triangle_volume6(x + 3 * t[0], x + 3 * t[1], x + 3 * t[2]);
+  const std::array<int, 3>* tris = triangles.data();
+  const double v = blocked_sum<double>(static_cast<long>(triangles.size()), kBlock, [&](long b, long e) {
+    double s = 0;
+    for (long i = b; i < e; ++i) {
+      const std::array<int, 3>& t = tris[i];
+      s += geometry::triangle_volume6(x + 3 * t[0], x + 3 * t[1], x + 3 * t[2]);
+    }
+    return s;
+  });
   return v / 6.0;
 }
 

@@ -6,6 +6,8 @@
 // the triple product itself is geometry::triangle_volume6, shared with the mesh's compartment
 // volumes, and the lid fans are geometry::lid_volume / add_lid_volume_gradient.
 
+#include "mechanics/parallel.hpp"
+
 #include <array>
 #include <vector>
 
@@ -22,6 +24,10 @@ struct LoadSurface {
 // x, f: #nodes*3 [m], [N]; p_gauge [Pa]; triangles: node index triples.
 void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, double p_gauge,
                          const double* x, double* f);
+// The same over the coloured blocks of `schedule` (make_scatter_schedule(triangles)): threads,
+// and the same sums for any thread count.
+void add_pressure_forces(const std::vector<std::array<int, 3>>& triangles, const ScatterSchedule& schedule,
+                         double p_gauge, const double* x, double* f);
 // The lid fans' share: each ring's fan over its centroid c closes the surface;
 // f += p_gauge (1/6) (x_k - c) x (x_{k+1} - c) on ring nodes k, k+1 and on c, c's share split
 // equally among the ring nodes: the exact p dV/dx of the closed volume (c = mean of the ring).
@@ -29,7 +35,8 @@ void add_lid_pressure_forces(const std::vector<std::vector<int>>& lids, double p
 // Both: f += p_gauge dV/dx of the surface [N].
 void add_pressure_forces(const LoadSurface& surface, double p_gauge, const double* x, double* f);
 
-// Enclosed volume (1/6) sum x0.(x1 x x2) [m^3] of the listed triangles at x.
+// Enclosed volume (1/6) sum x0.(x1 x x2) [m^3] of the listed triangles at x: summed in blocks of
+// kBlock triangles on threads, the partials added in block order (the same for any thread count).
 double enclosed_volume(const std::vector<std::array<int, 3>>& triangles, const double* x);
 // Volume of triangles + lid fans [m^3].
 double enclosed_volume(const std::vector<std::array<int, 3>>& triangles, const std::vector<std::vector<int>>& lids,

@@ -1,5 +1,7 @@
 #include "springmass/membrane.hpp"
 
+#include "mechanics/parallel.hpp"
+
 #include <Eigen/Dense>
 
 #include <cmath>
@@ -136,12 +138,15 @@ Membrane::Membrane(const geometry::Mesh& mesh, const mechanics::MembraneModel& m
     fr.e1 = {g.e1.x(), g.e1.y(), g.e1.z()};
     fr.e2 = {g.e2.x(), g.e2.y(), g.e2.z()};
   }
+  schedule_ = mechanics::make_scatter_schedule(mesh.triangles);
 }
 
 // Elastic path: c_k = T_k / l_k from the precomputed edge stiffness (Green: no square root).
 template <mechanics::StrainMeasure S>
-void Membrane::add_forces_elastic(const double* x, double* f) const {
-  for (const ElementHot& h : hot_) {
+void Membrane::add_forces_elastic(const double* x, double* f, int begin, int end) const {
+  const ElementHot* hot = hot_.data();
+  for (int el = begin; el < end; ++el) {
+    const ElementHot& h = hot[el];
     double d[3][3];
     edge_vectors(h.nodes, x, d);
     double e[3], c[3];
@@ -166,10 +171,10 @@ void Membrane::add_forces_elastic(const double* x, double* f) const {
 // One part (every element the same law): the law's constants are locals, not reloaded per
 // element (f may alias them as far as the compiler knows); several parts: indexed by h.part.
 template <mechanics::StrainMeasure S, bool OnePart>
-void Membrane::add_forces_tension_field(const double* x, double* f) const {
+void Membrane::add_forces_tension_field(const double* x, double* f, int begin, int end) const {
   const mechanics::PlaneStress d0 = d_[0];
   const double e0 = youngs_[0];
-  for (std::size_t el = 0; el < hot_.size(); ++el) {
+  for (int el = begin; el < end; ++el) {
     const ElementHot& h = hot_[el];
     const ElementFrame& fr = frames_[el];
     double d[3][3];
@@ -206,19 +211,25 @@ void Membrane::add_forces_tension_field(const double* x, double* f) const {
   }
 }
 
+// The blocks of the coloured schedule (mechanics/parallel.hpp): the same sums for any thread count.
 void Membrane::add_internal_forces(const double* x, double* f) const {
-  const bool green = model_.strain == mechanics::StrainMeasure::green;
+  using mechanics::StrainMeasure;
+  const bool green = model_.strain == StrainMeasure::green;
   if (model_.wrinkling == mechanics::Wrinkling::none) {
-    green ? add_forces_elastic<mechanics::StrainMeasure::green>(x, f)
-          : add_forces_elastic<mechanics::StrainMeasure::linear>(x, f);
+    if (green)
+      schedule_.run([&](int b, int e) { add_forces_elastic<StrainMeasure::green>(x, f, b, e); });
+    else
+      schedule_.run([&](int b, int e) { add_forces_elastic<StrainMeasure::linear>(x, f, b, e); });
   } else {
     const bool one = d_.size() == 1;
-    if (green)
-      one ? add_forces_tension_field<mechanics::StrainMeasure::green, true>(x, f)
-          : add_forces_tension_field<mechanics::StrainMeasure::green, false>(x, f);
+    if (green && one)
+      schedule_.run([&](int b, int e) { add_forces_tension_field<StrainMeasure::green, true>(x, f, b, e); });
+    else if (green)
+      schedule_.run([&](int b, int e) { add_forces_tension_field<StrainMeasure::green, false>(x, f, b, e); });
+    else if (one)
+      schedule_.run([&](int b, int e) { add_forces_tension_field<StrainMeasure::linear, true>(x, f, b, e); });
     else
-      one ? add_forces_tension_field<mechanics::StrainMeasure::linear, true>(x, f)
-          : add_forces_tension_field<mechanics::StrainMeasure::linear, false>(x, f);
+      schedule_.run([&](int b, int e) { add_forces_tension_field<StrainMeasure::linear, false>(x, f, b, e); });
   }
 }
 
@@ -251,10 +262,13 @@ ElementState Membrane::element_state(const double* x, int el) const {
   return s;
 }
 
+// Summed in fixed blocks (mechanics::blocked_sum): the same value for any thread count.
 double Membrane::strain_energy(const double* x) const {
-  double u = 0;
-  for (int e = 0; e < num_elements(); ++e) u += element_state(x, e).energy;
-  return u;
+  return mechanics::blocked_sum<double>(num_elements(), mechanics::kBlock, [&](long b, long e) {
+    double u = 0;
+    for (long el = b; el < e; ++el) u += element_state(x, static_cast<int>(el)).energy;
+    return u;
+  });
 }
 
 std::array<double, 9> local_to_global(const ElementFrame& fr, const std::array<double, 3>& v,

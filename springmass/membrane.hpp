@@ -9,6 +9,7 @@
 
 #include "geometry/mesh.hpp"
 #include "mechanics/material.hpp"
+#include "mechanics/parallel.hpp"
 #include "mechanics/tension_field.hpp"
 
 #include <array>
@@ -45,7 +46,8 @@ class Membrane {
  public:
   Membrane(const geometry::Mesh& reference, const mechanics::MembraneModel& model);
 
-  // f += F_int(x); x, f: #nodes*3 [m], [N]. No allocation.
+  // f += F_int(x); x, f: #nodes*3 [m], [N]. No allocation. On mechanics::threads() threads, the
+  // same result for any count (coloured blocks; the element order within a block).
   void add_internal_forces(const double* x, double* f) const;
   // Total strain energy [J] at x.
   double strain_energy(const double* x) const;
@@ -57,16 +59,18 @@ class Membrane {
   int num_elements() const { return static_cast<int>(hot_.size()); }
 
  private:
+  // The elements [begin, end) (one block of schedule_).
   template <mechanics::StrainMeasure S>
-  void add_forces_elastic(const double* x, double* f) const;
+  void add_forces_elastic(const double* x, double* f, int begin, int end) const;
   template <mechanics::StrainMeasure S, bool OnePart>
-  void add_forces_tension_field(const double* x, double* f) const;
+  void add_forces_tension_field(const double* x, double* f, int begin, int end) const;
 
   mechanics::MembraneModel model_;
   std::vector<mechanics::PlaneStress> d_;  // per part
   std::vector<double> youngs_;              // per part: E [Pa] (the wrinkled uniaxial stress E e_1)
   std::vector<ElementHot> hot_;
   std::vector<ElementFrame> frames_;
+  mechanics::ScatterSchedule schedule_;     // coloured element blocks (mechanics/parallel.hpp)
 };
 
 // A local in-plane symmetric tensor (v_x, v_y, v_xy) of an element as a 3x3 tensor in global

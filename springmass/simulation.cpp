@@ -34,6 +34,7 @@ double region_volume(const PressureRegion& region, const double* x) {
 }
 
 int Simulation::add_pressure_region(PressureRegion region) {
+  region.schedule = mechanics::make_scatter_schedule(region.triangles);
   regions_.push_back(std::move(region));
   return static_cast<int>(regions_.size()) - 1;
 }
@@ -42,12 +43,12 @@ void Simulation::compute_forces() {
   std::vector<double>& f_int = cd_.f_int();
   std::vector<double>& f_ext = cd_.f_ext();
   const double* x = cd_.positions().data();
-  std::fill(f_int.begin(), f_int.end(), 0.0);
-  std::fill(f_ext.begin(), f_ext.end(), 0.0);
+  mechanics::parallel_fill(f_int.data(), static_cast<long>(f_int.size()), 0.0);
+  mechanics::parallel_fill(f_ext.data(), static_cast<long>(f_ext.size()), 0.0);
   membrane_.add_internal_forces(x, f_int.data());
   for (const PressureRegion& r : regions_)
     if (r.gauge_pressure != 0) {
-      mechanics::add_pressure_forces(r.triangles, r.gauge_pressure, x, f_ext.data());
+      mechanics::add_pressure_forces(r.triangles, r.schedule, r.gauge_pressure, x, f_ext.data());
       mechanics::add_lid_pressure_forces(r.lids, r.gauge_pressure, x, f_ext.data());
     }
   if (extra_) {

@@ -6,6 +6,7 @@
 
 #include "geometry/mesh.hpp"
 #include "mechanics/central_difference.hpp"
+#include "mechanics/parallel.hpp"
 #include "springmass/membrane.hpp"
 
 #include <functional>
@@ -22,6 +23,7 @@ struct PressureRegion {
   std::vector<std::array<int, 3>> triangles;  // faces of a closed compartment (or open sheet)
   std::vector<std::vector<int>> lids;         // oriented lid rings closing it (geometry::Lid)
   double gauge_pressure = 0;                  // p - p_a [Pa], set by the driver each step
+  mechanics::ScatterSchedule schedule;        // of `triangles`, made by Simulation::add_pressure_region
 };
 
 // Enclosed volume of a region's triangles and lids at x (#nodes*3 [m]) [m^3].

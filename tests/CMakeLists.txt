@@ -39,6 +39,12 @@ add_test(NAME cli_repeatable
   COMMAND ${INFLATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_repeatable.py $<TARGET_FILE:inflate>
           ${PROJECT_SOURCE_DIR}/scenes/one_fold_tube.json ${CMAKE_CURRENT_BINARY_DIR}/cli_repeatable_work)
 set_tests_properties(cli_repeatable PROPERTIES LABELS unit)
+# Issue #17: every output byte the same on 1 and 2 threads (spring-mass and FE), and the solvers'
+# Hilbert numbering against the mesh's own within round-off (outputs in the user's numbering).
+add_test(NAME cli_threads_numbering
+  COMMAND ${INFLATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_threads_numbering.py $<TARGET_FILE:inflate>
+          ${PROJECT_SOURCE_DIR}/scenes/one_fold_tube.json ${CMAKE_CURRENT_BINARY_DIR}/cli_threads_numbering_work)
+set_tests_properties(cli_threads_numbering PROPERTIES LABELS unit PROCESSORS 2)
 # The case registry against its documentation: README.md's case table names exactly the cases of
 # `inflate verify --list`, and every case folder has its README.md.
 add_test(NAME verification_registry

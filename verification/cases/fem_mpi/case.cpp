@@ -81,7 +81,7 @@ MpiRun run_worker(const CaseContext& ctx, int ranks, const std::string& scene, c
   r.exit_code = process::run(argv, opt);
   if (r.exit_code == 0) {
     r.summary = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
-    r.x = read_positions(dir + "/positions.csv");
+    r.x = read_positions(dir + "/positions.csv");  // the user's numbering
   }
   return r;
 }
@@ -118,11 +118,13 @@ CaseResult fem_mpi_case(const CaseContext& ctx) {
   r.at_most("mpirun -np 1 inflate_fem_mpi exit code", one.exit_code, 0);
   r.at_most("mpirun -np 2 inflate_fem_mpi exit code", two.exit_code, 0);
   const int n = run.mesh.num_nodes();
-  const std::vector<double>& xs = serial.final_positions;
+  // the solvers' numbering -> the user's numbering of positions.csv
+  const std::vector<double> xs = geometry::node_data_to_user(serial.final_positions, 3, run.numbering);
+  const std::vector<geometry::Vec3> ref_user = geometry::positions_to_user(run.mesh.positions, run.numbering);
   double umax = 0;
   for (int i = 0; i < n; ++i) {
     double u2 = 0;
-    for (int c = 0; c < 3; ++c) u2 += std::pow(xs[3 * i + c] - run.mesh.positions[i][c], 2);
+    for (int c = 0; c < 3; ++c) u2 += std::pow(xs[3 * i + c] - ref_user[i][c], 2);
     umax = std::max(umax, std::sqrt(u2));
   }
   const double radius = scene["mesh"]["radius"].get<double>();
