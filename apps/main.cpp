@@ -13,7 +13,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -23,6 +26,14 @@ namespace {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The kernels' threads wait at their barriers by sleeping, not spinning, unless the user says
+  // otherwise: on a shared machine (other jobs on every core) libgomp's default spin made a
+  // 2-thread step 10-40x slower than one thread (papers/benchmarks.md, issue #17). libgomp reads
+  // OMP_WAIT_POLICY when it is loaded, so the program restarts itself once with it set.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    execv("/proc/self/exe", argv);  // returns only if it failed: then run with the default policy
+  }
   CLI::App app{"inflate: deployment simulation of inflatable membrane structures (spring-mass method)"};
   app.require_subcommand(1);
 

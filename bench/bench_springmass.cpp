@@ -1,7 +1,7 @@
 // Throughput of the spring-mass membrane: internal-force evaluation and the whole time step,
 // one thread, on structured sheets of 10^4 and 10^6 triangles. Reports medians of repeated runs.
 // Usage: bench_springmass [--quick]
-//        bench_springmass --disc [--max N] [--threads a,b,...]: gmsh discs of 10^3 .. N (10^6)
+//        bench_springmass --disc [--min N] [--max N] [--threads a,b,...] [--reps N]: gmsh discs of 10^3 .. 10^6
 //          triangles in the mesh's own numbering and renumbered (geometry/renumber.hpp), Green
 //          force and whole step (pressure on every triangle) on each thread count (issue #17).
 
@@ -62,7 +62,7 @@ Timing time_force_and_step(const geometry::Mesh& mesh, const std::vector<geometr
 }
 
 // One gmsh disc (radius 1 m) of ~target triangles in both numberings, each thread count.
-void disc_row(long target, const std::vector<int>& thread_counts) {
+void disc_row(long target, const std::vector<int>& thread_counts, int reps_given) {
   const double h = std::sqrt(M_PI / (std::sqrt(3.0) / 4 * double(target)));
   const geometry::Mesh user = geometry::make_disc(1.0, h);
   const geometry::Numbering num = geometry::hilbert_numbering(user);
@@ -74,7 +74,7 @@ void disc_row(long target, const std::vector<int>& thread_counts) {
     std::vector<geometry::Vec3> x0 = mesh.positions;
     for (auto& p : x0) p += 0.01 * h * geometry::Vec3(u(gen), u(gen), u(gen));
     const double ne = mesh.num_triangles();
-    const int reps = std::max(15, static_cast<int>(2e7 / ne));
+    const int reps = reps_given > 0 ? reps_given : std::max(15, static_cast<int>(2e7 / ne));
     for (int nt : thread_counts) {
       mechanics::set_threads(nt);
       const Timing t = time_force_and_step(mesh, x0, mm, reps);
@@ -91,10 +91,13 @@ void disc_row(long target, const std::vector<int>& thread_counts) {
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "--disc") == 0) {
-    long max_tri = 1000000;
+    long max_tri = 1000000, min_tri = 1000;
+    int reps = 0;  // 0: 15 or more, ~2e7 element updates
     std::vector<int> thread_counts{1};
     for (int i = 2; i + 1 < argc; i += 2) {
       if (std::strcmp(argv[i], "--max") == 0) max_tri = std::atol(argv[i + 1]);
+      if (std::strcmp(argv[i], "--min") == 0) min_tri = std::atol(argv[i + 1]);
+      if (std::strcmp(argv[i], "--reps") == 0) reps = std::atoi(argv[i + 1]);
       if (std::strcmp(argv[i], "--threads") == 0) {
         thread_counts.clear();
         std::string list = argv[i + 1];
@@ -107,7 +110,7 @@ int main(int argc, char** argv) {
     }
     std::printf("| triangles | numbering | median index spread | threads | Green force [ms] | element updates/s | "
                 "step [ms] | step [ns/triangle] |\n|---|---|---|---|---|---|---|---|\n");
-    for (long target = 1000; target <= max_tri; target *= 10) disc_row(target, thread_counts);
+    for (long target = min_tri; target <= max_tri; target *= 10) disc_row(target, thread_counts, reps);
     return 0;
   }
   mechanics::set_threads(1);

@@ -75,6 +75,21 @@ Numbering hilbert_numbering(const Mesh& mesh) {
   std::stable_sort(num.user_triangle.begin(), num.user_triangle.end(),
                    [&](int a, int b) { return sorted[a] < sorted[b]; });
   num.solver_triangle = inverse(num.user_triangle);
+  // Nodes by first touch in that triangle order (nodes of no triangle after them, in curve
+  // order): a sweep over the triangles meets new nodes in increasing index, so the positions it
+  // gathers and the forces it scatters advance through memory as a stream that the hardware
+  // prefetches (the gmsh disc at 3e5 triangles: 4.1 ms per Green force against 5.1-5.9 ms with
+  // the curve's own node order, 3.5 ms on a row-major structured sheet; papers/benchmarks.md).
+  std::vector<int> by_touch;
+  by_touch.reserve(n);
+  std::vector<char> seen(n, 0);
+  for (int t : num.user_triangle)
+    for (int u : mesh.triangles[t])
+      if (!seen[u]) seen[u] = 1, by_touch.push_back(u);
+  for (int u : num.user_node)
+    if (!seen[u]) by_touch.push_back(u);
+  num.user_node = std::move(by_touch);
+  num.solver_node = inverse(num.user_node);
   return num;
 }
 

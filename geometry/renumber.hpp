@@ -1,6 +1,6 @@
 #pragma once
-// Locality renumbering of a mesh (issue #17, item 1): nodes along a 3D Hilbert curve through the
-// reference positions, triangles sorted by their renumbered nodes, so that the nodes of a
+// Locality renumbering of a mesh (issue #17, item 1): triangles along a 3D Hilbert curve through
+// the reference positions, nodes numbered as the triangles first touch them, so that the nodes of a
 // triangle and the triangles of a neighbourhood sit close together in memory (a gmsh mesh
 // scatters them: median index spread 155 k at 10^6 triangles). The solvers run on the renumbered
 // mesh; every output goes back to the user's numbering through the Numbering below.
@@ -25,9 +25,10 @@ struct Numbering {
   int to_solver_triangle(int t) const { return identity() ? t : solver_triangle[t]; }
 };
 
-// The Hilbert order of the nodes (3D curve, 21 bits per axis over the bounding box of
-// `positions`; ties by index) and the triangles sorted by their sorted renumbered node triple
-// (ties by index). Deterministic.
+// The triangles in the order of a 3D Hilbert curve through the nodes (21 bits per axis over the
+// bounding box of the reference positions; each triangle keyed by its nodes' curve positions,
+// smallest first; ties by index), then the nodes numbered by first touch in that triangle order
+// (a node's index = the order in which the sweep first meets it). Deterministic.
 Numbering hilbert_numbering(const Mesh& mesh);
 
 // The mesh in the solver's numbering: positions permuted, triangle node indices relabelled

@@ -58,10 +58,16 @@ BOOST_AUTO_TEST_CASE(hilbert_order_brings_the_nodes_of_a_triangle_together) {
   BOOST_TEST_MESSAGE("median index spread " << before << " -> " << after << " (" << user.num_nodes() << " nodes)");
   BOOST_TEST(after < 0.01 * user.num_nodes());
   BOOST_TEST(after <= before);
-  // triangles sorted by their smallest node
-  for (int t = 1; t < m.num_triangles(); ++t)
-    BOOST_TEST(*std::min_element(m.triangles[t - 1].begin(), m.triangles[t - 1].end()) <=
-               *std::min_element(m.triangles[t].begin(), m.triangles[t].end()));
+  // nodes by first touch: a sweep over the triangles meets the node indices in increasing order
+  int next = 0;
+  bool monotone = true;
+  for (const auto& t : m.triangles)
+    for (int n : t) {
+      if (n > next) monotone = false;
+      if (n == next) ++next;
+    }
+  BOOST_TEST(monotone);
+  BOOST_TEST(next == m.num_nodes());
 }
 
 BOOST_AUTO_TEST_SUITE_END()
