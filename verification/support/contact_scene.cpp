@@ -214,8 +214,14 @@ RunRecord run(const Scene& sc, const RunOptions& opt) {
   const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene((dir / "scene.json").string()));
   const auto solver = inflate_app::make_adapter(model, "springmass");
   const int n = sc.mesh.num_nodes();
-  const std::vector<double>& m = solver->node_masses();
-  const std::vector<double> cm = inflate_app::contact_masses(model, m);
+  const std::vector<double> cm = inflate_app::contact_masses(model, solver->node_masses());
+  // This analysis indexes the scene's own mesh (sc.mesh, sc.upper, ...): the user's numbering.
+  // The run loop's views are in the solvers' numbering (Model::numbering): mapped back per step.
+  const geometry::Numbering& num = model.numbering;
+  const std::vector<double> m = geometry::node_data_to_user(solver->node_masses(), 1, num);
+  std::vector<char> held(n, 0);
+  for (int i = 0; i < n; ++i) held[num.to_user_node(i)] = model.fully_held[i];
+  std::vector<double> x_user(3 * n), v_prev_user(3 * n), v_next_user(3 * n);
 
   RunRecord rec;
   rec.k_stable = contact::stable_stiffness(cm, opt.dt);
@@ -236,7 +242,18 @@ RunRecord run(const Scene& sc, const RunOptions& opt) {
   inflate_app::RunOptions ro;
   ro.quiet = true;
   ro.on_step = [&](const inflate_app::StepContext& c) {
-    const mechanics::StepView& v = c.view;
+    mechanics::StepView v = c.view;
+    for (int i = 0; i < n; ++i) {
+      const int u = num.to_user_node(i);
+      for (int k = 0; k < 3; ++k) {
+        x_user[3 * u + k] = v.x[3 * i + k];
+        v_prev_user[3 * u + k] = v.v_prev_half[3 * i + k];
+        v_next_user[3 * u + k] = v.v_next_half[3 * i + k];
+      }
+    }
+    v.x = x_user.data();
+    v.v_prev_half = v_prev_user.data();
+    v.v_next_half = v_next_user.data();
     Sample s;
     s.time = v.time;
     s.kinetic = c.energy.kinetic;
@@ -271,7 +288,7 @@ RunRecord run(const Scene& sc, const RunOptions& opt) {
     s.min_gap = zu_min - zl_max;
     geometry::Vec3 P = geometry::Vec3::Zero(), L = geometry::Vec3::Zero(), J = geometry::Vec3::Zero();
     for (int i = 0; i < n; ++i) {
-      if (model.fully_held[i]) continue;
+      if (held[i]) continue;
       const geometry::Vec3 vn(v.velocity(3 * i), v.velocity(3 * i + 1), v.velocity(3 * i + 2));
       const geometry::Vec3 vh(v.v_next_half[3 * i], v.v_next_half[3 * i + 1], v.v_next_half[3 * i + 2]);
       const geometry::Vec3 r = geometry::Vec3(v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]) - centre;
@@ -328,7 +345,7 @@ RunRecord run(const Scene& sc, const RunOptions& opt) {
   const inflate_app::RunResult result = inflate_app::run(model, *solver, opt.dir, ro);
   rec.steps = solver->steps_taken();
   if (result.status == "diverged") rec.finite = false;  // a non-finite state (the energy limit is off)
-  rec.final_positions = result.final_positions;
+  rec.final_positions = geometry::node_data_to_user(result.final_positions, 3, num);
   const double scale = std::max(std::abs(rec.initial_energy), 1e-300);
   rec.balance_error = std::abs(solver->energy().balance_error()) / scale;
   rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
