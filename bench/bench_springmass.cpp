@@ -1,7 +1,7 @@
 // Throughput of the spring-mass membrane: internal-force evaluation and the whole time step,
 // one thread, on structured sheets of 10^4 and 10^6 triangles. Reports medians of repeated runs.
 // Usage: bench_springmass [--quick]
-//        bench_springmass --disc [--min N] [--max N] [--threads a,b,...] [--reps N]: gmsh discs of 10^3 .. 10^6
+//        bench_springmass --disc [--min N] [--max N] [--threads a,b,...] [--reps N] [--clock wall|thread_cpu]: gmsh discs of 10^3 .. 10^6
 //          triangles in the mesh's own numbering and renumbered (geometry/renumber.hpp), Green
 //          force and whole step (pressure on every triangle) on each thread count (issue #17).
 
@@ -98,6 +98,7 @@ int main(int argc, char** argv) {
       if (std::strcmp(argv[i], "--max") == 0) max_tri = std::atol(argv[i + 1]);
       if (std::strcmp(argv[i], "--min") == 0) min_tri = std::atol(argv[i + 1]);
       if (std::strcmp(argv[i], "--reps") == 0) reps = std::atoi(argv[i + 1]);
+      if (std::strcmp(argv[i], "--clock") == 0) bench::use_thread_cpu_time() = std::strcmp(argv[i + 1], "thread_cpu") == 0;
       if (std::strcmp(argv[i], "--threads") == 0) {
         thread_counts.clear();
         std::string list = argv[i + 1];

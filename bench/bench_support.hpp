@@ -4,19 +4,35 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <random>
 #include <vector>
 
 namespace bench {
+
+// The clock of median_seconds: wall time, or the calling thread's CPU time (one-thread runs on a
+// shared machine: preemption excluded, the other jobs' use of caches and memory not).
+inline bool& use_thread_cpu_time() {
+  static bool on = false;
+  return on;
+}
+inline double now_seconds() {
+  if (use_thread_cpu_time()) {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 // Median over reps calls of f() [s].
 template <class F>
 double median_seconds(F&& f, int reps) {
   std::vector<double> t;
   for (int r = 0; r < reps; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = now_seconds();
     f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    t.push_back(now_seconds() - t0);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
