@@ -111,9 +111,14 @@ for name in MPI_SCENES if worker else []:
     for key in ("steps", "status"):
         if s_fe[key] != s_mpi[key]:
             fail(f"{name}: fem_mpi {key} {s_mpi[key]} vs {s_fe[key]}")
+    # Energies on the scale of the run: at a steady state the kinetic energy is round-off
+    # (1e-15 J against 1.5e-2 J of work on cylinder_two_part), so a summation order that differs
+    # (the solvers' blocked sums, issue #17) changes it by ~1e-7 of itself; 1e-9 of the work
+    # is its floor, so that the 1e-10 still holds wherever the kinetic energy is physical.
+    floor = 1e-9 * abs(s_fe["external_work"])
     for key in ("volume", "strain_energy", "kinetic_energy", "external_work"):
         a, b = s_fe[key], s_mpi[key]
-        rel = abs(a - b) / max(abs(a), abs(b), 1e-300)
+        rel = abs(a - b) / max(abs(a), abs(b), floor if key == "kinetic_energy" else 0.0, 1e-300)
         print(f"{name}: {key}: fem {a:.12g}, fem_mpi (1 rank) {b:.12g}, relative difference {rel:.1e} (limit 1e-10)")
         if rel > 1e-10:
             fail(f"{name}: fem_mpi {key} differs by {rel:.1e}")
