@@ -7,12 +7,16 @@
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
 #include "apps/scene.hpp"
+#include "mechanics/parallel.hpp"
 #include "verification/case.hpp"
 #include "verification/exact/hencky_summary.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -22,6 +26,14 @@ namespace {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The kernels' threads wait at their barriers by sleeping, not spinning, unless the user says
+  // otherwise: on a shared machine (other jobs on every core) libgomp's default spin made a
+  // 2-thread step 10-40x slower than one thread (papers/benchmarks.md, issue #17). libgomp reads
+  // OMP_WAIT_POLICY when it is loaded, so the program restarts itself once with it set.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
+    setenv("OMP_WAIT_POLICY", "passive", 1);
+    execv("/proc/self/exe", argv);  // returns only if it failed: then run with the default policy
+  }
   CLI::App app{"inflate: deployment simulation of inflatable membrane structures (spring-mass method)"};
   app.require_subcommand(1);
 
@@ -37,6 +49,15 @@ int main(int argc, char** argv) {
   run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--allow-large", limits.allow_large, allow_large_help);
+
+  // Threads of the kernels (mechanics/parallel.hpp): results are bit-identical for any count.
+  int threads = 0;
+  long parallel_min = mechanics::parallel_min();
+  const char* threads_help = "threads of the membrane, pressure, volume and node-update kernels (0 = every core); "
+                             "the results are the same bytes for any count";
+  const char* parallel_min_help = "smallest loop (elements, nodes) run on several threads (0 = every loop)";
+  run->add_option("--threads", threads, threads_help)->check(CLI::Range(0, 1024));
+  run->add_option("--parallel-min", parallel_min, parallel_min_help)->check(CLI::NonNegativeNumber);
 
   auto* mesh_cmd = app.add_subcommand("mesh", "reference and folded meshes: .msh v4.1, .vtu, summary.json");
   mesh_cmd->add_option("scene", scene_path, "scene file (JSON) with a mesh section (and a fold section)")->required();
@@ -63,6 +84,8 @@ int main(int argc, char** argv) {
   verify->add_flag("--quiet", quiet, "no progress on stderr");
   std::string part;
   verify->add_option("--part", part, "run one part of a case that runs in parts (cases/<id>/ctest_parts.txt)");
+  verify->add_option("--threads", threads, threads_help)->check(CLI::Range(0, 1024));
+  verify->add_option("--parallel-min", parallel_min, parallel_min_help)->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);
@@ -71,6 +94,8 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  mechanics::set_threads(threads);
+  mechanics::set_parallel_min(parallel_min);
   try {
     if (*run) {
       // Everything is validated (model, solver, time step) before DIR exists.

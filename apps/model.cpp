@@ -50,7 +50,7 @@ void resolve_parts(Model& m) {
         throw SceneError(sc.file, key, "the mesh has no element group \"" + g + "\" (it has: " + names_of(m.mesh.element_groups) + ")");
       for (int t : it->second) {
         if (part[t] >= 0 && part[t] != static_cast<int>(k))
-          throw SceneError(sc.file, key, "element group \"" + g + "\" shares triangle " + std::to_string(t) + " with part \"" +
+          throw SceneError(sc.file, key, "element group \"" + g + "\" shares triangle " + std::to_string(m.numbering.to_user_triangle(t)) + " with part \"" +
                                              sc.parts[part[t]].name + "\": every triangle belongs to one part");
         part[t] = static_cast<int>(k);
       }
@@ -60,7 +60,7 @@ void resolve_parts(Model& m) {
   if (unclaimed > 0)
     throw SceneError(sc.file, "parts", std::to_string(unclaimed) + " of " + std::to_string(n_tri) +
                                            " triangles belong to no part (first: triangle " +
-                                           std::to_string(std::find(part.begin(), part.end(), -1) - part.begin()) + ")");
+                                           std::to_string(m.numbering.to_user_triangle(static_cast<int>(std::find(part.begin(), part.end(), -1) - part.begin()))) + ")");
   m.membrane.element_part = std::move(part);
   m.membrane.material = sc.parts[0].material;
 }
@@ -269,11 +269,11 @@ void resolve_cables(Model& m, std::vector<int>& anchors) {
   auto end_node = [&](const CableEndSpec& e, const std::string& key) {
     const geometry::Vec3 p(e.point[0], e.point[1], e.point[2]);
     switch (e.kind) {
-      case CableEndSpec::Kind::node:
+      case CableEndSpec::Kind::node:  // the user's index (the mesh as generated or read)
         if (e.node >= m.membrane_nodes)
           throw SceneError(sc.file, key + ".node", std::to_string(e.node) + " is not a mesh node (the mesh has " +
                                                        std::to_string(m.membrane_nodes) + ")");
-        return e.node;
+        return m.numbering.to_solver_node(e.node);
       case CableEndSpec::Kind::group: {
         const auto it = m.mesh.node_groups.find(e.group);
         if (it == m.mesh.node_groups.end() || it->second.size() != 1)
@@ -283,9 +283,13 @@ void resolve_cables(Model& m, std::vector<int>& anchors) {
       }
       case CableEndSpec::Kind::near: {
         if (m.membrane_nodes == 0) throw SceneError(sc.file, key + ".near", "the scene has no mesh nodes");
+        // the nearest node; of equidistant ones the first in the user's numbering (whatever the
+        // solvers' numbering)
         int best = 0;
-        for (int i = 1; i < m.membrane_nodes; ++i)
-          if ((m.mesh.positions[i] - p).squaredNorm() < (m.mesh.positions[best] - p).squaredNorm()) best = i;
+        for (int i = 1; i < m.membrane_nodes; ++i) {
+          const double d = (m.mesh.positions[i] - p).squaredNorm(), d_best = (m.mesh.positions[best] - p).squaredNorm();
+          if (d < d_best || (d == d_best && m.numbering.to_user_node(i) < m.numbering.to_user_node(best))) best = i;
+        }
         return best;
       }
       case CableEndSpec::Kind::point: {
@@ -426,9 +430,16 @@ Model assemble_model(const Scene& scene, const WorkLimits& limits) {
   m.limits = limits;
   m.mesh = build_mesh(scene.mesh, scene.file, limits);
   m.initial_positions = build_folded(m.mesh, scene.mesh, scene.fold, scene.file);
+  // Once, for every solver: the nodes along a Hilbert curve, the triangles sorted (issue #17).
+  if (scene.node_order == "hilbert") {
+    m.numbering = geometry::hilbert_numbering(m.mesh);
+    m.mesh = geometry::renumbered(m.mesh, m.numbering);
+    m.initial_positions = geometry::to_solver_order(m.initial_positions, m.numbering);
+  }
   resolve_parts(m);
   std::vector<int> anchors;
   resolve_cables(m, anchors);
+  geometry::append_nodes(m.numbering, m.mesh.num_nodes());  // the cables' nodes: the same index in both numberings
   resolve_selections(m);
   resolve_supports(m);
   for (int node : anchors) {

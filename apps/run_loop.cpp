@@ -52,20 +52,29 @@ void SolverAdapter::write_serial_state(const std::string& file, const Model& mod
       vel.values.push_back(v.velocity(d));
       acc.values.push_back(v.acceleration(d));
     }
+  // In the user's numbering (Model::numbering): the solvers' order stays inside the solvers.
+  const geometry::Numbering& num = model.numbering;
   std::vector<geometry::VtuField> cells = cell_fields(v.x);
+  if (!num.identity()) {
+    for (geometry::VtuField* f : {&disp, &vel, &acc}) f->values = geometry::node_data_to_user(f->values, 3, num);
+    for (geometry::VtuField& f : cells) f.values = geometry::triangle_data_to_user(f.values, f.components, num);
+  }
+  const std::vector<geometry::Vec3> points = geometry::positions_to_user(model.mesh.positions, num);
+  const std::vector<std::array<int, 3>> triangles = geometry::triangles_to_user(model.mesh.triangles, num);
   if (model.cables.empty()) {
-    geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, {disp, vel, acc}, cells);
+    geometry::write_vtu(file, points, triangles, {disp, vel, acc}, cells);
     return;
   }
-  // Cable segments as line cells after the triangles: the membrane fields are 0 on them, the
-  // cell field cable_tension (Eq C1 of mechanics/cable.hpp) [N] is 0 on the triangles.
+  // Cable segments as line cells after the triangles, in the scene's order: the membrane fields
+  // are 0 on them, the cell field cable_tension (Eq C1 of mechanics/cable.hpp) [N] is 0 on the
+  // triangles.
   std::vector<std::array<int, 2>> lines;
-  for (const mechanics::CableSegment& sg : model.cables.segments()) lines.push_back({sg.a, sg.b});
+  for (const mechanics::CableSegment& sg : model.cables.segments()) lines.push_back({num.to_user_node(sg.a), num.to_user_node(sg.b)});
   for (geometry::VtuField& f : cells) f.values.resize(f.values.size() + lines.size() * f.components, 0.0);
   geometry::VtuField tension{"cable_tension", 1, std::vector<double>(model.mesh.num_triangles(), 0.0)};
   for (double t : model.cables.tensions(v.x)) tension.values.push_back(t);
   cells.push_back(std::move(tension));
-  geometry::write_vtu(file, model.mesh.positions, model.mesh.triangles, lines, {disp, vel, acc}, cells);
+  geometry::write_vtu(file, points, triangles, lines, {disp, vel, acc}, cells);
 }
 
 namespace {
@@ -216,6 +225,7 @@ class RunLoop {
       summary_["dt_cable_bound"] = model_.cables.stable_time_step();
     }
     summary_["triangles"] = model_.mesh.num_triangles();
+    summary_["node_order"] = sc_.node_order;  // the solvers' numbering; files are in the user's
     summary_["damping_alpha"] = sc_.damping_alpha;
     summary_["complete"] = false;
     summary_["status"] = "running";
@@ -537,7 +547,7 @@ class RunLoop {
     if (sc_.output.dxf && root_) {
       std::vector<geometry::Vec3> p(model_.mesh.num_nodes());
       for (int i = 0; i < model_.mesh.num_nodes(); ++i) p[i] = {v.x[3 * i], v.x[3 * i + 1], v.x[3 * i + 2]};
-      dxf_layers_.emplace_back(geometry::state_layer_name(states_, v.time), std::move(p));
+      dxf_layers_.emplace_back(geometry::state_layer_name(states_, v.time), geometry::positions_to_user(p, model_.numbering));
     }
     ++states_;
   }
@@ -633,7 +643,8 @@ class RunLoop {
       for (int c = 0; c < 3; ++c)
         s["displacement_" + p.first + "_" + std::string(1, char('x' + c))] = xf[3 * p.second + c] - model_.mesh.positions[p.second][c];
     if (sc_.output.dxf && root_ && !dxf_layers_.empty()) {
-      geometry::write_dxf((fs::path(dir_) / "states.dxf").string(), model_.mesh.triangles, dxf_layers_);
+      geometry::write_dxf((fs::path(dir_) / "states.dxf").string(),
+                          geometry::triangles_to_user(model_.mesh.triangles, model_.numbering), dxf_layers_);
       s["dxf_layers"] = dxf_layers_.size();
     }
     // An annotation (e.g. the exact Hencky deflection) that fails must not lose the run it annotates.

@@ -233,6 +233,9 @@ struct Scene {
   KineticDampingSpec kinetic_damping;  // damping.kinetic
   std::vector<StageSpec> stages;  // a staged run (empty: one run to time.end)
   double energy_error_limit = 0.1;  // relative energy-balance error that counts as divergence
+  // The solvers' node order (issue #17): "hilbert" (nodes along a Hilbert curve, triangles sorted;
+  // outputs in the user's numbering) or "input" (the mesh's own numbering).
+  std::string node_order = "hilbert";
   TimeSpec time;
   OutputSpec output;
 };
