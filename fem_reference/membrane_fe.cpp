@@ -204,6 +204,29 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
     const dealii::QGaussSimplex<dim> mass_quadrature(2);
     dealii::FEValues<dim, spacedim> fe_mass(mapping, d.fe, mass_quadrature,
                                             dealii::update_values | dealii::update_JxW_values);
+    // Every cell's own geometry, whatever deal.II's thread count: FEValues::reinit reuses the
+    // previous cell's mapping data (Jacobians, JxW, gradients) when a cell is a translation of it
+    // to within 1e-12 of the distance between them (CellSimilarity::translation; deal.II 9.4
+    // checks this only while it runs on one thread, MultithreadInfo::n_threads() == 1). The
+    // renumbered meshes put near-translations side by side (the rings of a structured tube), and
+    // the lumped masses of the two-part cylinder (tests/solvers) then differed by up to 3.4e-13,
+    // at 53 of its 226 nodes, between the serial `inflate` (threaded deal.II) and
+    // `inflate_fem_mpi` (one thread per rank) or `DEAL_II_NUM_THREADS=1 inflate`. A reinit on a cell of another triangulation in between invalidates the previous
+    // cell (FEValues compares only cells of one triangulation), so nothing is reused.
+    dealii::Triangulation<dim, spacedim> other;
+    {
+      const std::vector<dealii::Point<spacedim>> v = {dealii::Point<spacedim>(0, 0, 0), dealii::Point<spacedim>(1, 0, 0),
+                                                      dealii::Point<spacedim>(0, 1, 0)};
+      std::vector<dealii::CellData<dim>> one(1, dealii::CellData<dim>(3));
+      one[0].vertices = {0, 1, 2};
+      other.create_triangulation(v, one, dealii::SubCellData());
+    }
+    const auto reinit_alone = [&](dealii::FEValues<dim, spacedim>& values, const auto& cell) {
+      values.reinit(other.begin_active());
+      values.reinit(cell);
+      if (values.get_cell_similarity() != dealii::CellSimilarity::none)
+        throw std::logic_error("MembraneFE: deal.II reused another cell's geometry");
+    };
     d.masses.assign(n, 0.0);
     d.dof_to_flat.assign(d.dof_handler.n_dofs(), -1);
     d.cells.resize(d.tria.n_active_cells());
@@ -214,8 +237,8 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
         if (static_cast<int>(cell->vertex_index(k)) != mesh.triangles[c][k])
           throw std::runtime_error("deal.II cell " + std::to_string(c) + " vertex " +
                                    std::to_string(k) + " is not the triangle's node");
-      fe_values.reinit(cell);
-      fe_mass.reinit(cell);
+      reinit_alone(fe_values, cell);
+      reinit_alone(fe_mass, cell);
       cell->get_dof_indices(dofs);
       Impl::Cell& cd = d.cells[c];
       cd.nodes = mesh.triangles[c];

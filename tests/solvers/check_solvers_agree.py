@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Runs scenes (pressure, parts and load regions, gas, contact, hinges, lids) through both solvers
+"""Runs scenes (pressure, parts and load regions, gas, contact, hinges, lids, cables) through both solvers
 of `inflate run` and checks that one run loop serves them: the history.csv columns and the
 summary.json keys are the same, and the physics agrees within the known difference of the two
 discretisations.
@@ -40,6 +40,11 @@ CHECKS = {
     # agree closely (measured 0.2 %, 0.5 %); the fold angle carries the phase (measured 5 %). The
     # chamber's gauge pressure, which oscillates about zero while the fold swings, is not compared.
     "tube_gas_contact_hinge": [("volume_c0", 0.01), ("tip_z", 0.01), ("fold_angle_deg_0", 0.1)],
+    # a clamped disc under pressure tied at its centre to an anchor below by a 4-segment cable
+    # (papers/cables.md): the one cable code in both solvers, steady to 1e-8, so the same discrete
+    # equilibrium (measured: centre 3e-10, tension 2e-10)
+    "disc_cable_tie": [("displacement_centre_z", 1e-6), ("cable_max_tension", 1e-6), ("cable_strain_energy", 1e-5),
+                       ("volume", 1e-6)],
 }
 # keys whose values are solver-specific by nature (they exist in both)
 failed = 0
@@ -111,14 +116,9 @@ for name in MPI_SCENES if worker else []:
     for key in ("steps", "status"):
         if s_fe[key] != s_mpi[key]:
             fail(f"{name}: fem_mpi {key} {s_mpi[key]} vs {s_fe[key]}")
-    # Energies on the scale of the run: at a steady state the kinetic energy is round-off
-    # (1e-15 J against 1.5e-2 J of work on cylinder_two_part), so a summation order that differs
-    # (the solvers' blocked sums, issue #17) changes it by ~1e-7 of itself; 1e-9 of the work
-    # is its floor, so that the 1e-10 still holds wherever the kinetic energy is physical.
-    floor = 1e-9 * abs(s_fe["external_work"])
     for key in ("volume", "strain_energy", "kinetic_energy", "external_work"):
         a, b = s_fe[key], s_mpi[key]
-        rel = abs(a - b) / max(abs(a), abs(b), floor if key == "kinetic_energy" else 0.0, 1e-300)
+        rel = abs(a - b) / max(abs(a), abs(b), 1e-300)
         print(f"{name}: {key}: fem {a:.12g}, fem_mpi (1 rank) {b:.12g}, relative difference {rel:.1e} (limit 1e-10)")
         if rel > 1e-10:
             fail(f"{name}: fem_mpi {key} differs by {rel:.1e}")
