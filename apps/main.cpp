@@ -23,17 +23,27 @@
 
 namespace {
 
+// The kernels' threads (mechanics/parallel.hpp) wait between parallel loops by sleeping, not
+// spinning, unless the user sets OMP_WAIT_POLICY: on this shared 2-core machine (other jobs on
+// every core) libgomp's default spin (GOMP_SPINCOUNT 300000 iterations before sleeping) made a
+// 2-thread step 10-40x slower than one thread (papers/benchmarks.md, issue #17).
+// Why a restart: the wait policy (OpenMP's wait-policy-var) has no setter routine, only the
+// environment variable, and libgomp reads its environment once, when the dynamic loader maps it,
+// before main() (checked: a setenv("OMP_NUM_THREADS", "5") at the top of main leaves
+// omp_get_max_threads() at the core count). So the program sets the variable and replaces itself
+// once: execv of /proc/self/exe with its own argv unchanged (no shell, nothing re-parsed), the
+// variable now set stops a second restart. If setenv or execv fails it runs on with libgomp's
+// default policy, which costs speed only. Children (inflate_fem_mpi, the plot scripts) inherit it.
+void restart_with_passive_wait(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only if it failed
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // The kernels' threads wait at their barriers by sleeping, not spinning, unless the user says
-  // otherwise: on a shared machine (other jobs on every core) libgomp's default spin made a
-  // 2-thread step 10-40x slower than one thread (papers/benchmarks.md, issue #17). libgomp reads
-  // OMP_WAIT_POLICY when it is loaded, so the program restarts itself once with it set.
-  if (std::getenv("OMP_WAIT_POLICY") == nullptr) {
-    setenv("OMP_WAIT_POLICY", "passive", 1);
-    execv("/proc/self/exe", argv);  // returns only if it failed: then run with the default policy
-  }
+  restart_with_passive_wait(argv);
   CLI::App app{"inflate: deployment simulation of inflatable membrane structures (spring-mass method)"};
   app.require_subcommand(1);
 
