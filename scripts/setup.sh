@@ -15,7 +15,7 @@ packages=(
   python3 python3-numpy python3-matplotlib python3-meshio python3-ezdxf
 )
 sanitizers="${INFLATE_SANITIZERS:-1}"
-if [ "$sanitizers" != 0 ]; then packages+=(clang-14 libclang-rt-14-dev); fi
+if [ "$sanitizers" != 0 ]; then packages+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
