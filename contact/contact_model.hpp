@@ -79,6 +79,7 @@ struct ContactStats {
   // the last rebuild indexed the nodes in the spatial hash (bounding box too sparse for the
   // dense grid) instead of the uniform grid
   bool used_hash_fallback = false;
+  double list_skin = 0;  // skin of the stored list [m] (ContactParams::skin, or the adaptive choice)
   int active_pairs() const { return point_triangle_pairs + edge_edge_pairs + point_edge_pairs + point_point_pairs; }
 };
 
@@ -157,7 +158,11 @@ class ContactModel {
   };
   void narrow_phase(const double* x, const double* v, double* f);
   void exact_filter(const double* x, double r);
-  void rebuild_candidates(const double* x, double inflation);
+  double choose_skin(double built_skin);
+  // Box broad phase at `inflation`, then the exact distance filter. With adaptive_skin: the skin
+  // the boxes were built with in, the chosen skin out (the filter then at h* + it + slack).
+  void rebuild_candidates(const double* x, double inflation, double* adaptive_skin = nullptr, double slack = 0);
+  void candidate_distances(const double* x, double r);
   void broad_phase_hash(const double* x, double inflation);
   void broad_phase_brute(const double* x, double inflation);
   void compute_boxes(const double* x, double inflation);
@@ -205,6 +210,12 @@ class ContactModel {
   // Verlet list state (skin > 0)
   std::vector<double> x_rebuild_;  // positions at the last rebuild
   bool candidates_valid_ = false;
+  double skin_ = 0;               // skin of the stored list [m]
+  long calls_since_rebuild_ = 0;  // add_forces() calls on the stored list
+  double drift_per_call_ = 0;     // max |x - X| / calls at the last rebuild (adaptive skin) [m]
+  std::vector<double> skin_bins_;         // adaptive skin: the skins tried [m]
+  std::vector<std::size_t> skin_counts_;  // ... and the box candidates each adds
+  std::vector<double> pt_distance_, ee_distance_;  // rebuild scratch: distances of the box candidates
   long rebuilds_ = 0;
   std::vector<ActivePair> active_;
   ContactStats stats_;
@@ -221,6 +232,9 @@ class ContactModel {
   void move_zones_rigidly(const double* x, double* v, double dt);
   bool settled_by_zone(const int* nodes, double d0);  // the 4 nodes of a candidate pair
   std::vector<double> scratch_velocity_;  // v before the filter (when it acts)
+  int scan_ = -1;                         // the filter's scans of the candidates in this step
+  std::vector<int> changed_scan_;         // #nodes: the scan during or after which the node's step last changed
+  std::vector<int> pt_flag_scan_, ee_flag_scan_;  // per candidate: the last scan that flagged it
   std::vector<std::array<int, 2>> unsafe_;  // (kind 0 pt / 1 ee, candidate index)
   FilterStats filter_stats_;
 };
