@@ -2,7 +2,7 @@
 
 Runs one gas-coupled scene with self-contact (the one-fold tube of the main job: gas inflow, velcro
 opening, contact in the fold, DXF output) twice for a few hundred steps and compares every output
-file byte for byte; summary.json may differ only in the wall time. A short run: the point is that
+file byte for byte; summary.json may differ only in the wall times (machine_time.py). A short run: the point is that
 nothing (thread scheduling, uninitialised memory, hash order, time stamps) makes two runs differ."""
 import csv
 import json
@@ -10,6 +10,8 @@ import os
 import shutil
 import subprocess
 import sys
+
+from machine_time import is_machine_key, without_machine_lines
 
 inflate, base_scene, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
@@ -40,21 +42,18 @@ rows = list(csv.DictReader(open(os.path.join(dirs[0], "history.csv"))))
 assert max(int(r["contact_pairs"]) for r in rows) > 0, "no contact in the run"
 assert float(rows[-1]["p_gauge_c0"]) > 0, "no gas pressure in the run"
 
-wall_keys = {"wall_time_s"}  # the only output that is a measurement of the machine
 for name in a:
     x = open(os.path.join(dirs[0], name), "rb").read()
     y = open(os.path.join(dirs[1], name), "rb").read()
     if name == "summary.json":
         sx, sy = json.loads(x), json.loads(y)
-        assert wall_keys <= set(sx), sorted(sx)
-        for k in wall_keys:
+        assert "wall_time_s" in sx, sorted(sx)
+        for k in [k for k in sx if is_machine_key(k)]:
             sx.pop(k), sy.pop(k)
         assert json.dumps(sx, sort_keys=True) == json.dumps(sy, sort_keys=True), \
             [k for k in sx if sx.get(k) != sy.get(k)]
-        # and byte for byte apart from the wall-time line
-        lx = [l for l in x.splitlines() if b'"wall_time_s"' not in l]
-        ly = [l for l in y.splitlines() if b'"wall_time_s"' not in l]
-        assert lx == ly, name
+        # and byte for byte apart from the lines of the machine's measurements
+        assert without_machine_lines(x) == without_machine_lines(y), name
     else:
         assert x == y, f"{name} differs between two runs of the same scene"
 print(f"repeatable: {len(a)} files identical in two runs ({len(rows)} history rows)")

@@ -3,7 +3,7 @@
 Runs the main job's scene (gas inflow, velcro opening, self-contact in the fold, lids, point masses,
 held rim, DXF output), shortened to ~450 steps, with every loop on threads (--parallel-min 0):
   1. spring-mass on 1 and on 2 threads: every output file byte for byte (summary.json without
-     its wall time), so the threaded kernels are bit-identical for any thread count;
+     its wall times), so the threaded kernels are bit-identical for any thread count;
   2. the same for the FE explicit solver (--solver fem);
   3. the solvers' Hilbert numbering (default) against the mesh's own (solver.node_order "input"):
      the same files, every number within round-off-level tolerances (1e-8 of each column's or
@@ -25,6 +25,8 @@ import subprocess
 import sys
 
 import meshio
+
+from machine_time import is_machine_key, without_machine_lines
 
 inflate, base_scene, work = sys.argv[1:4]
 inflate = os.path.abspath(inflate)
@@ -59,9 +61,8 @@ def same_bytes(da, db, what="1 and 2 threads"):
     for name in a:
         x = open(os.path.join(da, name), "rb").read()
         y = open(os.path.join(db, name), "rb").read()
-        if name == "summary.json":
-            x = b"\n".join(l for l in x.splitlines() if b'"wall_time_s"' not in l)
-            y = b"\n".join(l for l in y.splitlines() if b'"wall_time_s"' not in l)
+        if name == "summary.json":  # without the wall times (machine_time.py)
+            x, y = without_machine_lines(x), without_machine_lines(y)
         assert x == y, f"{name} differs between {what} ({da}, {db})"
     return a
 
@@ -131,7 +132,7 @@ def numberings_agree(label, hilbert_dir, input_dir, coordinate_scale):
     assert sa["node_order"] == "hilbert" and sb["node_order"] == "input"
     worst = 0.0
     for k, v in sa.items():
-        if k in ("wall_time_s", "node_order", "scene") or isinstance(v, (str, list, dict, bool)) or v is None:
+        if is_machine_key(k) or k in ("node_order", "scene") or isinstance(v, (str, list, dict, bool)) or v is None:
             continue
         if k in ("energy_balance_error_rel", "residual_rel"):  # round-off over round-off near 0
             continue
