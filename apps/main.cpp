@@ -7,21 +7,43 @@
 #include "apps/model.hpp"
 #include "apps/run_loop.hpp"
 #include "apps/scene.hpp"
+#include "mechanics/parallel.hpp"
 #include "verification/case.hpp"
 #include "verification/exact/hencky_summary.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 
 namespace {
 
+// The kernels' threads (mechanics/parallel.hpp) wait between parallel loops by sleeping, not
+// spinning, unless the user sets OMP_WAIT_POLICY: on this shared 2-core machine (other jobs on
+// every core) libgomp's default spin (GOMP_SPINCOUNT 300000 iterations before sleeping) made a
+// 2-thread step 10-40x slower than one thread (papers/benchmarks.md, issue #17).
+// Why a restart: the wait policy (OpenMP's wait-policy-var) has no setter routine, only the
+// environment variable, and libgomp reads its environment once, when the dynamic loader maps it,
+// before main() (checked: a setenv("OMP_NUM_THREADS", "5") at the top of main leaves
+// omp_get_max_threads() at the core count). So the program sets the variable and replaces itself
+// once: execv of /proc/self/exe with its own argv unchanged (no shell, nothing re-parsed), the
+// variable now set stops a second restart. If setenv or execv fails it runs on with libgomp's
+// default policy, which costs speed only. Children (inflate_fem_mpi, the plot scripts) inherit it.
+void restart_with_passive_wait(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  if (setenv("OMP_WAIT_POLICY", "passive", 0) != 0) return;
+  execv("/proc/self/exe", argv);  // returns only if it failed
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  restart_with_passive_wait(argv);
   CLI::App app{"inflate: deployment simulation of inflatable membrane structures (spring-mass method)"};
   app.require_subcommand(1);
 
@@ -37,6 +59,15 @@ int main(int argc, char** argv) {
   run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--allow-large", limits.allow_large, allow_large_help);
+
+  // Threads of the kernels (mechanics/parallel.hpp): results are bit-identical for any count.
+  int threads = 0;
+  long parallel_min = mechanics::parallel_min();
+  const char* threads_help = "threads of the membrane, pressure, volume and node-update kernels (0 = every core); "
+                             "the results are the same bytes for any count";
+  const char* parallel_min_help = "smallest loop (elements, nodes) run on several threads (0 = every loop)";
+  run->add_option("--threads", threads, threads_help)->check(CLI::Range(0, 1024));
+  run->add_option("--parallel-min", parallel_min, parallel_min_help)->check(CLI::NonNegativeNumber);
 
   auto* mesh_cmd = app.add_subcommand("mesh", "reference and folded meshes: .msh v4.1, .vtu, summary.json");
   mesh_cmd->add_option("scene", scene_path, "scene file (JSON) with a mesh section (and a fold section)")->required();
@@ -63,6 +94,8 @@ int main(int argc, char** argv) {
   verify->add_flag("--quiet", quiet, "no progress on stderr");
   std::string part;
   verify->add_option("--part", part, "run one part of a case that runs in parts (cases/<id>/ctest_parts.txt)");
+  verify->add_option("--threads", threads, threads_help)->check(CLI::Range(0, 1024));
+  verify->add_option("--parallel-min", parallel_min, parallel_min_help)->check(CLI::NonNegativeNumber);
 
   try {
     app.parse(argc, argv);
@@ -71,6 +104,8 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
 
+  mechanics::set_threads(threads);
+  mechanics::set_parallel_min(parallel_min);
   try {
     if (*run) {
       // Everything is validated (model, solver, time step) before DIR exists.

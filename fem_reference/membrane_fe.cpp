@@ -5,6 +5,7 @@
 // papers/fem_reference.md).
 #include "fem_reference/membrane_fe.hpp"
 
+#include "mechanics/parallel.hpp"
 #include "mechanics/tension_field.hpp"
 
 #include <deal.II/base/exceptions.h>
@@ -55,6 +56,7 @@ struct MembraneFE::Impl {
   dealii::DoFHandler<dim, spacedim> dof_handler;
   std::vector<int> dof_to_flat;  // global DoF -> 3*node + component
   std::vector<Cell> cells;
+  mechanics::ScatterSchedule schedule;  // coloured cell blocks (mechanics/parallel.hpp)
   std::vector<double> masses;
   mechanics::MembraneModel model;
   std::vector<mechanics::PlaneStress> d;  // per part
@@ -202,6 +204,29 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
     const dealii::QGaussSimplex<dim> mass_quadrature(2);
     dealii::FEValues<dim, spacedim> fe_mass(mapping, d.fe, mass_quadrature,
                                             dealii::update_values | dealii::update_JxW_values);
+    // Every cell's own geometry, whatever deal.II's thread count: FEValues::reinit reuses the
+    // previous cell's mapping data (Jacobians, JxW, gradients) when a cell is a translation of it
+    // to within 1e-12 of the distance between them (CellSimilarity::translation; deal.II 9.4
+    // checks this only while it runs on one thread, MultithreadInfo::n_threads() == 1). The
+    // renumbered meshes put near-translations side by side (the rings of a structured tube), and
+    // the lumped masses of the two-part cylinder (tests/solvers) then differed by up to 3.4e-13,
+    // at 53 of its 226 nodes, between the serial `inflate` (threaded deal.II) and
+    // `inflate_fem_mpi` (one thread per rank) or `DEAL_II_NUM_THREADS=1 inflate`. A reinit on a cell of another triangulation in between invalidates the previous
+    // cell (FEValues compares only cells of one triangulation), so nothing is reused.
+    dealii::Triangulation<dim, spacedim> other;
+    {
+      const std::vector<dealii::Point<spacedim>> v = {dealii::Point<spacedim>(0, 0, 0), dealii::Point<spacedim>(1, 0, 0),
+                                                      dealii::Point<spacedim>(0, 1, 0)};
+      std::vector<dealii::CellData<dim>> one(1, dealii::CellData<dim>(3));
+      one[0].vertices = {0, 1, 2};
+      other.create_triangulation(v, one, dealii::SubCellData());
+    }
+    const auto reinit_alone = [&](dealii::FEValues<dim, spacedim>& values, const auto& cell) {
+      values.reinit(other.begin_active());
+      values.reinit(cell);
+      if (values.get_cell_similarity() != dealii::CellSimilarity::none)
+        throw std::logic_error("MembraneFE: deal.II reused another cell's geometry");
+    };
     d.masses.assign(n, 0.0);
     d.dof_to_flat.assign(d.dof_handler.n_dofs(), -1);
     d.cells.resize(d.tria.n_active_cells());
@@ -212,8 +237,8 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
         if (static_cast<int>(cell->vertex_index(k)) != mesh.triangles[c][k])
           throw std::runtime_error("deal.II cell " + std::to_string(c) + " vertex " +
                                    std::to_string(k) + " is not the triangle's node");
-      fe_values.reinit(cell);
-      fe_mass.reinit(cell);
+      reinit_alone(fe_values, cell);
+      reinit_alone(fe_mass, cell);
       cell->get_dof_indices(dofs);
       Impl::Cell& cd = d.cells[c];
       cd.nodes = mesh.triangles[c];
@@ -285,16 +310,21 @@ MembraneFE::MembraneFE(const geometry::Mesh& mesh, const mechanics::MembraneMode
     omega2_max = std::max(omega2_max, lmax / m_share);
   }
   d.dt_bound = 2.0 / std::sqrt(omega2_max);
+  d.schedule = mechanics::make_scatter_schedule(mesh.triangles);
 }
 
 MembraneFE::~MembraneFE() = default;
 MembraneFE::MembraneFE(MembraneFE&&) noexcept = default;
 MembraneFE& MembraneFE::operator=(MembraneFE&&) noexcept = default;
 
+// Over the coloured cell blocks: threads, and the same sums for any thread count.
 void MembraneFE::add_internal_forces(const double* x, double* f) const {
   const Impl& d = *impl_;
+  const Impl::Cell* cells = d.cells.data();
+  d.schedule.run([&](int begin, int end) {
   double F[3][2], e[3], S[3];
-  for (const Impl::Cell& c : d.cells) {
+  for (int ci = begin; ci < end; ++ci) {
+    const Impl::Cell& c = cells[ci];
     Impl::kinematics(c, x, F, e);
     d.stress(c.part, e, S, nullptr);
     // P = F S (3x2), f_a = -V P g_a (Eq FE-3)
@@ -308,18 +338,23 @@ void MembraneFE::add_internal_forces(const double* x, double* f) const {
       for (int i = 0; i < 3; ++i) fa[i] -= c.volume * (P[i][0] * c.g[a][0] + P[i][1] * c.g[a][1]);
     }
   }
+  });
 }
 
 double MembraneFE::strain_energy(const double* x) const {
   const Impl& d = *impl_;
-  double F[3][2], e[3], S[3], w_cell;
-  double w = 0;
-  for (const Impl::Cell& c : d.cells) {
-    Impl::kinematics(c, x, F, e);
-    d.stress(c.part, e, S, &w_cell);
-    w += c.volume * w_cell;
-  }
-  return w;
+  const Impl::Cell* cells = d.cells.data();
+  return mechanics::blocked_sum<double>(static_cast<long>(d.cells.size()), mechanics::kBlock, [&](long b, long end) {
+    double F[3][2], e[3], S[3], w_cell;
+    double w = 0;
+    for (long ci = b; ci < end; ++ci) {
+      const Impl::Cell& c = cells[ci];
+      Impl::kinematics(c, x, F, e);
+      d.stress(c.part, e, S, &w_cell);
+      w += c.volume * w_cell;
+    }
+    return w;
+  });
 }
 
 void MembraneFE::element_tangents(const double* x, const ElementMatrixSink& sink, double slack_fraction) const {

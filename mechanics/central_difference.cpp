@@ -84,7 +84,13 @@ void CentralDifference::set_elastic_forces(ElasticForces fn) {
 
 void CentralDifference::update_velocities(bool use_extra) {
   if (elastic_) elastic_energy_ = elastic_(x_.data(), f_int_.data());
-  for (std::size_t i = 0; i < f_body_.size(); ++i) f_ext_[i] += f_body_[i];
+  if (!f_body_.empty()) {
+    double* fe = f_ext_.data();
+    const double* fb = f_body_.data();
+    parallel_blocks(static_cast<long>(f_body_.size()), 8 * kBlock, [&](long b, long e) {
+      for (long i = b; i < e; ++i) fe[i] += fb[i];
+    });
+  }
   const bool start = !started_ || restart_, first = !started_, restarting = started_ && restart_;
   const auto mass_of_dof = [this](std::size_t i) { return mass_[i / 3]; };
   const double* f_extra = use_extra ? f_extra_.data() : nullptr;
@@ -156,7 +162,12 @@ StepView CentralDifference::view() const {
 }
 
 void CentralDifference::update_positions() {
-  for (std::size_t i = 0; i < x_.size(); ++i) x_[i] += dt_ * v_new_[i];
+  double* x = x_.data();
+  const double* v = v_new_.data();
+  const double dt = dt_;
+  parallel_blocks(static_cast<long>(x_.size()), 8 * kBlock, [&](long b, long e) {
+    for (long i = b; i < e; ++i) x[i] += dt * v[i];
+  });
   std::swap(v_old_, v_new_);
   time_ += dt_;
   ++step_;

@@ -379,6 +379,69 @@ BOOST_AUTO_TEST_CASE(cable_errors_name_the_key) {
   BOOST_TEST(e.rfind("s.json: cables: 1e+09 cable segments", 0) == 0, e);
 }
 
+// Every scene index is the user's (the mesh as generated or read), whatever the solvers' numbering
+// (Model::numbering): a cable end's `node`; a `near` end takes the nearest node, of two
+// equidistant ones the smaller user index; the nodes a cable adds follow the mesh's and keep
+// their index in both numberings, so that every file maps back. A structured 4 x 2 sheet of
+// dyadic coordinates, read from a .msh file, gives exact ties.
+BOOST_AUTO_TEST_CASE(cable_ends_are_the_users_nodes_in_either_numbering) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "inflate_test_cable_numbering";
+  std::filesystem::create_directories(dir);
+  geometry::write_msh(geometry::make_structured_rectangle(1.0, 0.5, 4, 2), (dir / "sheet.msh").string());
+  nlohmann::json j = {
+      {"mesh", {{"shape", "file"}, {"file", (dir / "sheet.msh").string()}}},
+      {"material", {{"youngs_modulus", 1e8}, {"poisson_ratio", 0.3}, {"density", 900}, {"thickness", 1e-4}}},
+      {"time", {{"end", 1e-3}}},
+      {"output", {{"vtu", false}}}};
+  auto model = [&](const nlohmann::json& scene, const std::string& order) {
+    nlohmann::json s = scene;
+    s["solver"] = {{"node_order", order}};
+    return ia::assemble_model(ia::parse_scene(s.dump(), (dir / "s.json").string()));
+  };
+  const ia::Model plain = model(j, "hilbert"), plain_user = model(j, "input");
+  BOOST_REQUIRE(plain_user.numbering.identity());
+  BOOST_REQUIRE(!plain.numbering.identity());
+  // two neighbours on a row whose order the renumbering reverses: their midpoint is a tie
+  int a = -1, b = -1;
+  const std::vector<geometry::Vec3>& X = plain_user.mesh.positions;
+  for (int p = 0; p < plain_user.mesh.num_nodes() && a < 0; ++p)
+    for (int q = p + 1; q < plain_user.mesh.num_nodes(); ++q)
+      if (X[q] - X[p] == geometry::Vec3(0.25, 0, 0) && plain.numbering.to_solver_node(q) < plain.numbering.to_solver_node(p)) {
+        a = p, b = q;
+        break;
+      }
+  BOOST_REQUIRE(a >= 0);
+  const geometry::Vec3 mid = 0.5 * (X[a] + X[b]);
+  BOOST_REQUIRE((mid - X[a]).squaredNorm() == (mid - X[b]).squaredNorm());
+  const int k = 7;  // a node the renumbering moves
+  BOOST_REQUIRE(plain.numbering.to_solver_node(k) != k);
+  j["cables"] = {{{"name", "by_index"}, {"from", {{"node", k}}}, {"to", {{"anchor", {0.5, 0.25, 0.2}}}}, {"segments", 3}},
+                 {{"name", "by_point"}, {"from", {{"near", {mid.x(), mid.y(), mid.z()}}}}, {"to", {{"point", {0.5, 0.25, -0.2}}}}, {"segments", 2}}};
+  const ia::Model m = model(j, "hilbert"), u = model(j, "input");
+  BOOST_TEST(u.cable_info.at(0).nodes.front() == k);
+  BOOST_TEST(u.cable_info.at(1).nodes.front() == a);
+  BOOST_TEST(m.numbering.to_user_node(m.cable_info.at(0).nodes.front()) == k);
+  BOOST_TEST(m.numbering.to_user_node(m.cable_info.at(1).nodes.front()) == a);
+  BOOST_TEST((m.mesh.positions[m.cable_info.at(0).nodes.front()] == X[k]));
+  // the added nodes (2 + anchor, 1 + point): the same index and place in both numberings
+  BOOST_REQUIRE(m.mesh.num_nodes() == m.membrane_nodes + 5);
+  BOOST_TEST(m.numbering.user_node.size() == static_cast<std::size_t>(m.mesh.num_nodes()));
+  for (int i = m.membrane_nodes; i < m.mesh.num_nodes(); ++i) {
+    BOOST_TEST(m.numbering.to_user_node(i) == i);
+    BOOST_TEST((m.mesh.positions[i] == u.mesh.positions[i]));
+  }
+  BOOST_TEST((geometry::positions_to_user(m.mesh.positions, m.numbering) == u.mesh.positions));
+  BOOST_TEST((geometry::positions_to_user(m.initial_positions, m.numbering) == u.initial_positions));
+  for (int c = 0; c < 2; ++c) {
+    const std::vector<int>& nm = m.cable_info[c].nodes;
+    const std::vector<int>& nu = u.cable_info[c].nodes;
+    BOOST_REQUIRE(nm.size() == nu.size());
+    for (std::size_t i = 0; i < nm.size(); ++i) BOOST_TEST(m.numbering.to_user_node(nm[i]) == nu[i]);
+  }
+  const int anchor = m.cable_info[0].nodes.back();
+  BOOST_TEST(m.fully_held[anchor] == 1);
+}
+
 // Hinge rings and links are the tube's own nodes: a cable whose interior node sits beside the
 // tube at exactly the level of a ring (radius > r, the same z) must not join that ring.
 BOOST_AUTO_TEST_CASE(hinge_rings_leave_out_cable_nodes) {
