@@ -627,6 +627,8 @@ class RunLoop {
         s["contact_filter_steps_acting"] = filter_totals_.steps_acting;
         s["contact_filter_flagged_pairs"] = filter_totals_.flagged_pairs;
         s["contact_filter_impulses"] = filter_totals_.impulses;
+        s["contact_filter_unresolved_pairs"] = filter_totals_.unresolved;
+        s["contact_filter_unresolved_receding"] = filter_totals_.unresolved_receding;
         s["contact_filter_impact_zones"] = filter_totals_.impact_zones;
         s["contact_filter_zone_nodes"] = filter_totals_.zone_nodes;
         s["contact_filter_frozen_nodes"] = filter_totals_.frozen_nodes;
@@ -687,12 +689,14 @@ class RunLoop {
   contact::ContactParams contact_params_;
   // The continuous-collision filter over the run.
   struct FilterTotals {
-    long steps_acting = 0, flagged_pairs = 0, impulses = 0, impact_zones = 0, zone_nodes = 0, frozen_nodes = 0, rebuilds = 0;
+    long steps_acting = 0, flagged_pairs = 0, impulses = 0, unresolved = 0, unresolved_receding = 0, impact_zones = 0, zone_nodes = 0, frozen_nodes = 0, rebuilds = 0;
     double kinetic_change = 0, seconds = 0;
     void add(const contact::FilterStats& f) {
       steps_acting += f.flagged_pairs > 0;
       flagged_pairs += f.flagged_pairs;
       impulses += f.impulses;
+      unresolved += f.unresolved_pairs;
+      unresolved_receding += f.unresolved_receding;
       impact_zones += f.impact_zones;
       zone_nodes += f.zone_nodes;
       frozen_nodes += f.frozen_nodes;

@@ -88,6 +88,9 @@ struct FilterStats {
   int flagged_pairs = 0;    // pairs of the first pass that could come within their floor
   int impulses = 0;         // inelastic impulses applied (all passes)
   int passes = 0;           // impulse passes (0: nothing flagged)
+  int unresolved_pairs = 0;   // pairs still flagged after the impulse passes (they go to zones)
+  int unresolved_receding = 0;  // of them, those whose normal velocity at x_n met its target: flagged
+                                // by how the geometry turns over the step, which no impulse along n fixes
   int impact_zones = 0;     // rigid impact zones formed after the impulse passes (Bridson et al. 2002, §7.4)
   int zone_nodes = 0;       // nodes moved rigidly in them
   int zone_rounds = 0;      // rounds of zone growth
@@ -96,6 +99,12 @@ struct FilterStats {
   double kinetic_change = 0;  // change of 1/2 m v.v of v_{n+1/2} by the filter [J], <= 0
   double seconds = 0;
 };
+
+// The velocity filter's floor for a pair at distance d0 [m] with xi = separation h* [m]: xi / 2,
+// or d0 / 2 for a pair that starts inside xi / 2 (contact/README.md §7). The impulses hold pairs
+// near xi; the band [xi / 2, xi] is the room that lets held layers slide past each other and
+// still be certified (a floor at xi itself leaves a pair held there no margin at all).
+inline double filter_floor(double d0, double xi) { return d0 >= 0.5 * xi ? 0.5 * xi : 0.5 * d0; }
 
 class ContactModel {
  public:
@@ -118,10 +127,11 @@ class ContactModel {
   // Continuous-collision velocity filter (contact/README.md §7): x = x_n, the positions of the
   // last add_forces() call, v = v_{n+1/2} (#nodes*3, changed in place), dt [s]. Afterwards no
   // point-triangle or edge-edge candidate pair (the exclusions of the penalty apply) comes closer
-  // than its floor min(separation h*, d_n / 2) anywhere on the straight step x_n -> x_n + dt v,
-  // d_n its distance at x_n: flagged pairs (conservative advancement over the step) receive
-  // inelastic normal impulses that keep linear and angular momentum, and pairs still flagged
-  // after max_passes have their nodes stopped (v = 0: x_{n+1} = x_n, which was clear).
+  // than its floor filter_floor(d_n, xi) anywhere on the straight step x_n -> x_n + dt v, d_n its
+  // distance at x_n, xi = separation h*: the impulses keep the pairs near xi, the guarantee is
+  // xi / 2. Flagged pairs (conservative advancement over the step) receive inelastic normal
+  // impulses that keep linear and angular momentum, pairs still flagged move in rigid impact
+  // zones, and the nodes of any still flagged are stopped (v = 0: x_{n+1} = x_n, which was clear).
   // Needs set_masses. No-op (returns at once) if params().separation == 0.
   const FilterStats& filter_velocities(const double* x, double* v, double dt);
   const FilterStats& filter_stats() const { return filter_stats_; }

@@ -60,12 +60,12 @@ struct ContactParams {
   // terms; contact/README.md §5). Exactness is the same: the list is rebuilt when a node has
   // moved half of the skin it was built with.
   bool adaptive_skin = false;
-  // [-], in [0, 1): floor of the continuous-collision velocity filter
-  // (ContactModel::filter_velocities, contact/README.md §7) as a fraction of h*: no candidate
-  // pair may come closer than separation h* (d_n / 2 for a pair already inside) during a step.
-  // 0 (default): no filter. 0.1 guarantees that no two non-adjacent triangles ever touch, at
-  // the price measured in contact/README.md §7 (not yet the default: on the folded tube it
-  // still stops nodes where sliding contact inside the floor cannot be certified).
+  // [-], in [0, 1): gap xi of the continuous-collision velocity filter
+  // (ContactModel::filter_velocities, contact/README.md §7) as a fraction of h*: the impulses
+  // hold the pairs near separation h*, and none comes closer than half of it (d_n / 2 for a pair
+  // already inside) during a step. 0 (default): no filter. 0.1 guarantees that no two
+  // non-adjacent triangles ever touch (gap >= 0.05 h*), at the price measured in
+  // contact/README.md §7.
   double separation = 0;
 
   // Throws std::invalid_argument "contact.<key>: <problem> (got <value>)" for the first

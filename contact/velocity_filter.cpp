@@ -111,7 +111,7 @@ double quad_distance(const Quad& q, const double* x, const double* u, double tau
 struct Verdict {
   bool flagged = false;
   double d0 = 0;       // distance at x_n [m]
-  double floor = 0;    // xi, or d0 / 2 for a pair inside xi [m]
+  double floor = 0;    // filter_floor(d0, xi) [m]
   double tau_hit = 0;  // the step fraction of the sample that fell below the target
 };
 
@@ -136,8 +136,8 @@ double relative_reach(const Quad& q, const double* u) {
 }
 
 // A lower bound of the pair's distance at x [m]: the distance to the triangle's plane, or between
-// the two edges' bounding boxes. With target <= 0.9 floor + 0.1 d0 <= 0.9 xi + 0.1 d0, a pair
-// with 0.9 bound > 0.9 xi + l is clear (d0 - l > target) without its distance.
+// the two edges' bounding boxes. With target = (xi / 2 + d0) / 2 (judge), a pair with
+// bound > xi / 2 + 2 l is clear (d0 - l > target) without its distance.
 double distance_lower_bound(const Quad& q, const double* x) {
   const double* p[4] = {x + 3 * q.node[0], x + 3 * q.node[1], x + 3 * q.node[2], x + 3 * q.node[3]};
   if (!q.edge_edge) {
@@ -216,20 +216,48 @@ bool plane_certificate(const Quad& q, const double* x, const double* u, double f
   return true;
 }
 
+// Separating-slab certificate, tight for layers sliding over each other with their edges
+// parallel (mirror-folded layers: the line-line distance of the plane certificate is undefined
+// there): for any unit n the distance of the two primitives (convex hulls of their nodes) is at
+// least s(tau) = min over the first's nodes of n.x_i(tau) - max over the second's of n.x_j(tau).
+// With straight node steps each n.x(tau) is linear, so s (a minimum of linear functions less a
+// maximum of linear functions) is concave and least at tau = 0 or 1: s(0) > floor and s(1) > floor
+// prove d > floor on the whole step. n: the closest-point normal at x_n (second to first), where
+// s(0) = d0 whenever the closest points are a face and its normal or two parallel edges.
+bool slab_certificate(const Quad& q, const double* x, const double* u, const double* n, double floor) {
+  const int first = q.edge_edge ? 2 : 1;  // nodes [0, first) are the first primitive's
+  double lo0 = INFINITY, lo1 = INFINITY, hi0 = -INFINITY, hi1 = -INFINITY;
+  for (int k = 0; k < 4; ++k) {
+    const double* xk = x + 3 * q.node[k];
+    const double* uk = u + 3 * q.node[k];
+    const double s0 = xk[0] * n[0] + xk[1] * n[1] + xk[2] * n[2];
+    const double s1 = s0 + uk[0] * n[0] + uk[1] * n[1] + uk[2] * n[2];
+    if (k < first) lo0 = std::min(lo0, s0), lo1 = std::min(lo1, s1);
+    else hi0 = std::max(hi0, s0), hi1 = std::max(hi1, s1);
+  }
+  // rounding: each projection carries ~|x| eps, far below the pad of 1e-10 of the floor
+  const double pad = 1e-10 * floor;
+  return lo0 - hi0 > floor + pad && lo1 - hi1 > floor + pad;
+}
+
 Verdict judge(const Quad& q, const double* x, const double* u, double xi, double l) {
   Verdict v;
-  v.d0 = quad_distance(q, x, u, 0.0, nullptr, nullptr);
-  // Outside xi the floor is xi itself; a pair already inside (a start inside xi, or an
-  // imperfect impulse) keeps the hard floor d0 / 2 and is flagged once it may lose 0.1 % of d0
-  // (its impulse then stops the normal approach), so that it cannot creep by halves.
-  v.floor = v.d0 >= xi ? xi : 0.5 * v.d0;
-  const double target = v.d0 >= xi ? v.floor + 0.1 * (v.d0 - v.floor) : 0.999 * v.d0;
+  double alpha[4], n[3];
+  v.d0 = quad_distance(q, x, u, 0.0, alpha, n);
+  // Above xi / 2 the floor is xi / 2 and the pair is flagged once it may lose half of its gap
+  // above the floor: the impulses (filter_velocities) aim at xi, so an impulse leaves a margin of
+  // at least xi / 4 (0.05 xi at the floor) to the flag, room for a sliding pair's certificate.
+  // A pair already inside xi / 2 (a start inside) keeps the hard floor d0 / 2 and is flagged
+  // once it may lose 0.1 % of d0, so that it cannot creep by halves.
+  v.floor = filter_floor(v.d0, xi);
+  const double target = v.d0 >= 0.5 * xi ? 0.5 * (v.floor + v.d0) : 0.999 * v.d0;
   if (!(v.d0 > 0)) {  // touching already (not from a clear start): it must not move at all
     v.flagged = l > 0;
     return v;
   }
   if (v.d0 - l > target) return v;
   if (plane_certificate(q, x, u, target)) return v;
+  if (slab_certificate(q, x, u, n, target)) return v;
   double tau = 0, d = v.d0;
   for (int sample = 0; sample < 64; ++sample) {
     tau += (d - v.floor) / l;
@@ -264,7 +292,7 @@ void ContactModel::for_each_unsafe(const double* x, const double* u, Visit visit
       continue;
     const Quad q{false, {c.node, c.tri[0], c.tri[1], c.tri[2]}};
     const double l = relative_reach(q, u);
-    if (0.9 * distance_lower_bound(q, x) > 0.9 * xi + l) continue;
+    if (distance_lower_bound(q, x) > 0.5 * xi + 2 * l) continue;
     const Verdict vd = judge(q, x, u, xi, l);
     if (!vd.flagged) continue;
     pt_flag_scan_[i] = k;
@@ -276,7 +304,7 @@ void ContactModel::for_each_unsafe(const double* x, const double* u, Visit visit
     if (step_len_[c.p[0]] == 0 && step_len_[c.p[1]] == 0 && step_len_[c.q[0]] == 0 && step_len_[c.q[1]] == 0) continue;
     const Quad q{true, {c.p[0], c.p[1], c.q[0], c.q[1]}};
     const double l = relative_reach(q, u);
-    if (0.9 * distance_lower_bound(q, x) > 0.9 * xi + l) continue;
+    if (distance_lower_bound(q, x) > 0.5 * xi + 2 * l) continue;
     const Verdict vd = judge(q, x, u, xi, l);
     if (!vd.flagged) continue;
     ee_flag_scan_[i] = k;
@@ -369,8 +397,7 @@ bool ContactModel::settled_by_zone(const int* node, double d0) {
   const int root = zone_root(zone_parent_, node[0]);
   for (int k = 1; k < 4; ++k)
     if (zone_parent_[node[k]] < 0 || zone_root(zone_parent_, node[k]) != root) return false;
-  const double floor = d0 >= filter_separation_ ? filter_separation_ : 0.5 * d0;
-  return zone_contraction_[root] * d0 * (1 - 1e-12) >= floor;
+  return zone_contraction_[root] * d0 * (1 - 1e-12) >= filter_floor(d0, filter_separation_);
 }
 
 const FilterStats& ContactModel::filter_velocities(const double* x, double* v, double dt) {
@@ -414,9 +441,10 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
     filter_stats_.candidates_rebuilt = true;
   }
   // Impulse passes: for each flagged pair, with the closest points and normal at x_n, the
-  // relative normal velocity v_N = sum alpha_i v_i . n is raised to -max(d0 - xi, 0) / (2 dt)
-  // (the pair may use up half of its spare gap above xi in this step, none once inside xi) by
-  // the impulse J n alpha_i / m_i on node i, J = m_eff (v_N* - v_N), m_eff = 1 / sum alpha_i^2 / m_i. sum alpha_i = 0 keeps the linear
+  // relative normal velocity v_N = sum alpha_i v_i . n is raised to -(d0 - xi) / (2 dt) (the
+  // pair may use up half of its spare gap above xi in this step) or, inside xi, to
+  // +0.1 (xi - d0) / dt (it recedes by a tenth of its deficit: pairs held by the filter drift
+  // back to xi instead of resting at the floor, where no certificate has room) by the impulse J n alpha_i / m_i on node i, J = m_eff (v_N* - v_N), m_eff = 1 / sum alpha_i^2 / m_i. sum alpha_i = 0 keeps the linear
   // momentum, sum alpha_i x_i = d n (parallel to n) the angular momentum; the kinetic energy
   // falls (an inelastic impulse).
   scan_ = -1;
@@ -428,7 +456,9 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
   auto remember = [&]() {
     if (!copied) before.assign(v, v + 3 * n), copied = true;
   };
-  for (int pass = 0; pass < max_filter_passes; ++pass) {
+  // the pass after the last impulse pass only counts what is left (the zone round rescans anyway)
+  for (int pass = 0; pass <= max_filter_passes; ++pass) {
+    const bool last_pass = pass == max_filter_passes;
     int flagged = 0;
     for_each_unsafe(x, step_.data(), [&](const Quad& q, const Verdict& vd) {
       ++flagged;
@@ -441,8 +471,13 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
         vn += alpha[k] * (vk[0] * nrm[0] + vk[1] * nrm[1] + vk[2] * nrm[2]);
         w += alpha[k] * alpha[k] * inv_mass_[q.node[k]];
       }
-      // a pair at or inside xi may not approach at all (else the gap could halve every step)
-      const double target = -0.5 * std::max(0.0, vd.d0 - filter_separation_) / dt;
+      const double spare = vd.d0 - filter_separation_;
+      const double target = spare >= 0 ? -0.5 * spare / dt : -0.1 * spare / dt;
+      if (last_pass) {
+        ++filter_stats_.unresolved_pairs;
+        filter_stats_.unresolved_receding += !(vn < target);
+        return;
+      }
       if (!(vn < target) || !(w > 0)) return;
       remember();
       const double J = (target - vn) / w;
@@ -461,7 +496,7 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
       ++filter_stats_.impulses;
     });
     if (pass == 0) filter_stats_.flagged_pairs = flagged;
-    if (flagged == 0) break;
+    if (flagged == 0 || last_pass) break;
     filter_stats_.passes = pass + 1;
   }
   // Rigid impact zones (Provot 1997; Bridson, Fedkiw & Anderson 2002, §7.4): the nodes of the

@@ -94,6 +94,11 @@ bool finished_run(const std::string& dir, const nlohmann::json& scene);
 void write_csv(const std::string& path, const std::vector<std::string>& header,
                const std::vector<std::vector<double>>& rows);
 
+// The named columns of a CSV file with a header line (history.csv, steps.csv), as numbers, in
+// the order asked. Throws std::runtime_error naming the file and the first missing column or a
+// field that is not a number.
+std::vector<std::vector<double>> read_csv_columns(const std::string& path, const std::vector<std::string>& names);
+
 // Runs verification/plots/<script> with the Debian python3 and matplotlib; returns true and
 // records the figure if the PNG was written.
 bool make_figure(CaseResult& result, const CaseContext& ctx, const std::string& script,

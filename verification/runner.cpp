@@ -1,6 +1,7 @@
 #include "verification/case.hpp"
 #include "process/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -49,6 +50,44 @@ void write_csv(const std::string& path, const std::vector<std::string>& header,
     out << "\n";
   }
   if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::vector<std::vector<double>> read_csv_columns(const std::string& path, const std::vector<std::string>& names) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    std::string item;
+    while (std::getline(ss, item, ',')) out.push_back(item);
+    return out;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> head = split(line);
+  std::vector<std::size_t> col;
+  for (const std::string& name : names) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    if (it == head.end()) throw std::runtime_error(path + ": no column " + name);
+    col.push_back(static_cast<std::size_t>(it - head.begin()));
+  }
+  std::vector<std::vector<double>> out(names.size());
+  for (long row = 2; std::getline(in, line); ++row) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split(line);
+    for (std::size_t k = 0; k < col.size(); ++k) {
+      std::size_t used = 0;
+      double value = NAN;
+      try {
+        if (col[k] < f.size()) value = std::stod(f[col[k]], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0) throw std::runtime_error(path + ": line " + std::to_string(row) + ", column " + names[k] + ": not a number");
+      out[k].push_back(value);
+    }
+  }
+  return out;
 }
 
 bool make_figure(CaseResult& result, const CaseContext& ctx, const std::string& script,

@@ -1,5 +1,5 @@
 // The continuous-collision velocity filter (contact/README.md §7): after it, no candidate pair
-// comes closer than its floor (separation h*, or d_n/2 inside it) anywhere on the step, checked here on a
+// comes closer than its floor (contact::filter_floor: half the separation h*, or d_n/2 inside that) anywhere on the step, checked here on a
 // dense sampling of the step against brute-force distances of every non-adjacent pair; the
 // impulses keep linear and angular momentum and remove kinetic energy; the energy book of
 // central differences stays an identity with the filter on.
@@ -34,7 +34,7 @@ double pt_distance(const double* x, int a, const std::array<int, 3>& t) {
 }
 
 // The smallest distance over every node-triangle and edge-edge pair sharing no node, relative to
-// each pair's floor (xi, or d0/2 inside xi), over 201 samples of the step x + tau dt v: >= 1 means clear.
+// each pair's floor (contact::filter_floor), over 201 samples of the step x + tau dt v: >= 1 means clear.
 double worst_floor_ratio(const Mesh& m, const ContactModel& model, const std::vector<double>& x,
                          const std::vector<double>& v, double dt, double xi) {
   const auto& edges = model.edges();
@@ -50,7 +50,7 @@ double worst_floor_ratio(const Mesh& m, const ContactModel& model, const std::ve
         if (t[0] == a || t[1] == a || t[2] == a) continue;
         const double d = pt_distance(y.data(), a, t);
         if (k == 0) d0_pt.push_back(d);
-        const double d0 = d0_pt[ipt++], floor = d0 >= xi ? xi : 0.5 * d0;
+        const double d0 = d0_pt[ipt++], floor = contact::filter_floor(d0, xi);
         worst = std::min(worst, d / floor);
       }
     for (std::size_t e = 0; e < edges.size(); ++e)
@@ -61,7 +61,7 @@ double worst_floor_ratio(const Mesh& m, const ContactModel& model, const std::ve
         const double d = contact::segment_segment_distance(y.data() + 3 * p[0], y.data() + 3 * p[1],
                                                            y.data() + 3 * q[0], y.data() + 3 * q[1]);
         if (k == 0) d0_ee.push_back(d);
-        const double d0 = d0_ee[iee++], floor = d0 >= xi ? xi : 0.5 * d0;
+        const double d0 = d0_ee[iee++], floor = contact::filter_floor(d0, xi);
         worst = std::min(worst, d / floor);
       }
   }

@@ -36,24 +36,9 @@ struct Variant {
 
 // The fold angle over the run: (final, largest) of the history column of the undriven hinge.
 std::pair<double, double> fold_angles(const std::string& history) {
-  std::ifstream in(history);
-  std::string line;
-  std::getline(in, line);
-  int col = -1, k = 0;
-  for (std::size_t a = 0, b; a <= line.size(); a = b + 1, ++k) {
-    b = line.find(',', a);
-    if (b == std::string::npos) b = line.size();
-    if (line.substr(a, b - a) == "fold_angle_deg_0") col = k;
-  }
-  if (col < 0) throw std::runtime_error("contact_stress: " + history + " has no fold_angle_deg_0");
-  double last = NAN, max = 0;
-  while (std::getline(in, line)) {
-    std::size_t a = 0;
-    for (int j = 0; j < col; ++j) a = line.find(',', a) + 1;
-    last = std::stod(line.substr(a));
-    max = std::max(max, last);
-  }
-  return {last, max};
+  const std::vector<double> angle = read_csv_columns(history, {"fold_angle_deg_0"})[0];
+  if (angle.empty()) throw std::runtime_error(history + ": no rows");
+  return {angle.back(), *std::max_element(angle.begin(), angle.end())};
 }
 
 void run_variant(const CaseContext& ctx, nlohmann::json scene, Variant& v) {
@@ -175,11 +160,11 @@ CaseResult contact_stress_case(const CaseContext& ctx) {
   // two-sided penalty lets layers pass (the first crossing at 3 ms, between the links at the
   // fold); under --full it runs the whole opening (to straight).
   // filter: the continuous-collision filter on (separation 0.1 h*), which bounds the gap by
-  // construction; CI runs it through the gas opening (64 ms) and the first half of the
-  // unfolding, --full to 0.5 s.
+  // construction; the whole opening (0.5 s) in CI and under --full: the layers it holds apart
+  // must still slide, so that the tube opens as the penalty run does.
   std::vector<Variant> vs(2);
   vs[0].name = "penalty", vs[0].end = ctx.full ? 0.5 : 0.05, vs[0].must_deploy = ctx.full;
-  vs[1].name = "filter", vs[1].filter = true, vs[1].end = ctx.full ? 0.5 : 0.25;
+  vs[1].name = "filter", vs[1].filter = true, vs[1].end = 0.5, vs[1].must_deploy = true;
   bool ran = false;
   for (Variant& v : vs) {
     if (!ctx.part.empty() && ctx.part != v.name) continue;
@@ -190,8 +175,9 @@ CaseResult contact_stress_case(const CaseContext& ctx) {
     r.at_least(n + "ran to its end, every step checked (1 = yes)", v.complete ? 1.0 : 0.0, 1.0);
     if (v.filter) {
       r.at_most(n + "intersecting triangle pairs summed over every step (exact test)", static_cast<double>(v.intersecting_pairs), 0.0);
-      // the floor is 0.1 h* (d_n / 2 for a pair that starts inside it)
-      r.at_least(n + "smallest gap of the contact terms over every step / h*", v.min_gap, 0.05);
+      // the floor is separation h* / 2 = 0.05 h* (contact::filter_floor; d_n / 2 for a pair
+      // that starts inside it), less round-off
+      r.at_least(n + "smallest gap of the contact terms over every step / h*", v.min_gap, 0.05 * (1 - 1e-9));
       r.at_most(n + "nodes stopped by the filter's last resort (momentum kept)", v.frozen, 0.0);
     } else {
       // The control: the stress is real, the penalty alone does not keep the layers apart (so

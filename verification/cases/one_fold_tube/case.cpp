@@ -33,36 +33,11 @@ struct Variant {
   double min_gap = 1;  // smallest contact gap / h* over every step
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(item);
-  return out;
-}
-
 // The history columns the case needs, by name.
 void read_history(const std::string& path, Variant& v) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  const auto head = split(line);
-  auto col = [&](const std::string& name) {
-    for (std::size_t i = 0; i < head.size(); ++i)
-      if (head[i] == name) return static_cast<int>(i);
-    throw std::runtime_error("one_fold_tube: history.csv has no column " + name);
-  };
-  const int ct = col("time"), c0 = col("p_gauge_c0"), c1 = col("p_gauge_c1"), ca = col("fold_angle_deg_0"),
-            cs = col("tip_speed"), cc = col("tip_acceleration");
-  while (std::getline(in, line)) {
-    const auto f = split(line);
-    v.t.push_back(std::stod(f[ct]));
-    v.p0.push_back(std::stod(f[c0]));
-    v.p1.push_back(std::stod(f[c1]));
-    v.angle.push_back(std::stod(f[ca]));
-    v.tip_speed.push_back(std::stod(f[cs]));
-    v.tip_acc.push_back(std::stod(f[cc]));
-  }
+  auto c = read_csv_columns(path, {"time", "p_gauge_c0", "p_gauge_c1", "fold_angle_deg_0", "tip_speed", "tip_acceleration"});
+  v.t = std::move(c[0]), v.p0 = std::move(c[1]), v.p1 = std::move(c[2]), v.angle = std::move(c[3]);
+  v.tip_speed = std::move(c[4]), v.tip_acc = std::move(c[5]);
 }
 
 // First time the fold angle reaches `deg` and stays above it for the rest of the run (NaN if never).
