@@ -311,6 +311,9 @@ std::vector<StageSpec> parse_stages(Section& top) {
   return stages;
 }
 
+// contact.separation when the scene gives none: the filter's gap xi = 0.1 h* (floor 0.05 h*).
+constexpr double kSceneSeparation = 0.1;
+
 contact::ContactParams parse_contact_section(Section& m) {
   contact::ContactParams c;
   c.thickness = m.required_number("thickness");
@@ -321,7 +324,9 @@ contact::ContactParams parse_contact_section(Section& m) {
   c.inside_tolerance = m.number("inside_tolerance", c.inside_tolerance);
   c.exclude_rings = static_cast<int>(m.integer("exclude_rings", 0, 0, 1000));  // rings of a few elements
   c.cell_factor = m.number("cell_factor", c.cell_factor);
-  c.separation = m.number("separation", c.separation);
+  // The velocity filter is on in every scene with contact (contact/README.md §7: no layer passes
+  // through another by construction); 0 turns it off (the penalty alone).
+  c.separation = m.number("separation", kSceneSeparation);
   // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); default (-1) set by
   // the model from the mesh: max(0.5 h*, mean edge / 4).
   c.skin = m.number("skin", -1.0);

@@ -242,9 +242,17 @@ class ContactModel {
   void move_zones_rigidly(const double* x, double* v, double dt);
   bool settled_by_zone(const int* nodes, double d0);  // the 4 nodes of a candidate pair
   std::vector<double> scratch_velocity_;  // v before the filter (when it acts)
-  int scan_ = -1;                         // the filter's scans of the candidates in this step
+  int scan_ = -1;                         // the filter's scans of the candidates (numbered on over the steps)
+  int scan_first_ = 0;                    // the first scan of this step
   std::vector<int> changed_scan_;         // #nodes: the scan during or after which the node's step last changed
   std::vector<int> pt_flag_scan_, ee_flag_scan_;  // per candidate: the last scan that flagged it
+  // Distance bounds carried from step to step: a lower bound of each candidate's distance at the
+  // last call's positions, lowered by how far its nodes have moved since (moved_), so that a pair
+  // far enough apart for this step needs no distance (layers at rest on each other: most pairs).
+  std::vector<double> pt_lower_, ee_lower_;  // per candidate [m] (-1: none)
+  std::vector<double> x_last_filter_;        // positions of the last call
+  std::vector<double> moved_;                // #nodes |x_n - x_last_filter_| [m]
+  long lower_list_ = -1;                     // rebuilds_ when the bounds were made (another list: none)
   std::vector<std::array<int, 2>> unsafe_;  // (kind 0 pt / 1 ee, candidate index)
   FilterStats filter_stats_;
 };

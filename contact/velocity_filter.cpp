@@ -281,34 +281,46 @@ template <class Visit>
 void ContactModel::for_each_unsafe(const double* x, const double* u, Visit visit) {
   const double xi = filter_separation_;
   const int k = ++scan_, prev = k - 1;
+  const bool first = k == scan_first_;  // the step's first scan: every stored pair
   const int* changed = changed_scan_.data();
   auto unchanged = [&](int a, int b, int c, int d) {
     return changed[a] < prev && changed[b] < prev && changed[c] < prev && changed[d] < prev;
   };
+  const double* len = step_len_.data();
+  const double* moved = moved_.data();
+  // One candidate: clear by the carried bound (first scan), by the plane or box bound, or judged.
+  // lower: the candidate's carried distance bound at x (updated on the first scan).
+  auto scan_one = [&](const Quad& q, double& lower, int& flag_scan) {
+    const int* nd = q.node;
+    if (!first && flag_scan != prev && unchanged(nd[0], nd[1], nd[2], nd[3])) return;
+    const double l_first = q.edge_edge ? std::max(len[nd[0]], len[nd[1]]) : len[nd[0]];
+    const double l_second = q.edge_edge ? std::max(len[nd[2]], len[nd[3]]) : std::max(len[nd[1]], std::max(len[nd[2]], len[nd[3]]));
+    if (first) {  // the bound of the last call less the motion since: d0 >= lower
+      const double m_first = q.edge_edge ? std::max(moved[nd[0]], moved[nd[1]]) : moved[nd[0]];
+      const double m_second =
+          q.edge_edge ? std::max(moved[nd[2]], moved[nd[3]]) : std::max(moved[nd[1]], std::max(moved[nd[2]], moved[nd[3]]));
+      lower -= m_first + m_second;  // NaN or -1 - ...: no bound
+    }
+    if (l_first == 0 && l_second == 0) return;
+    // the full steps l_first + l_second bound the relative reach l (judge: clear if d0 > xi/2 + 2 l)
+    if (first && lower > 0.5 * xi + 2 * (l_first + l_second)) return;
+    const double l = relative_reach(q, u);
+    const double bound = distance_lower_bound(q, x);
+    if (first) lower = std::max(lower, bound);
+    if (bound > 0.5 * xi + 2 * l) return;
+    const Verdict vd = judge(q, x, u, xi, l);
+    if (first) lower = vd.d0;
+    if (!vd.flagged) return;
+    flag_scan = k;
+    visit(q, vd);
+  };
   for (int i = 0; i < static_cast<int>(pt_candidates_.size()); ++i) {
     const PtCandidate& c = pt_candidates_[i];
-    if (k > 0 && pt_flag_scan_[i] != prev && unchanged(c.node, c.tri[0], c.tri[1], c.tri[2])) continue;
-    if (step_len_[c.node] == 0 && step_len_[c.tri[0]] == 0 && step_len_[c.tri[1]] == 0 && step_len_[c.tri[2]] == 0)
-      continue;
-    const Quad q{false, {c.node, c.tri[0], c.tri[1], c.tri[2]}};
-    const double l = relative_reach(q, u);
-    if (distance_lower_bound(q, x) > 0.5 * xi + 2 * l) continue;
-    const Verdict vd = judge(q, x, u, xi, l);
-    if (!vd.flagged) continue;
-    pt_flag_scan_[i] = k;
-    visit(q, vd);
+    scan_one(Quad{false, {c.node, c.tri[0], c.tri[1], c.tri[2]}}, pt_lower_[i], pt_flag_scan_[i]);
   }
   for (int i = 0; i < static_cast<int>(ee_candidates_.size()); ++i) {
     const EeCandidate& c = ee_candidates_[i];
-    if (k > 0 && ee_flag_scan_[i] != prev && unchanged(c.p[0], c.p[1], c.q[0], c.q[1])) continue;
-    if (step_len_[c.p[0]] == 0 && step_len_[c.p[1]] == 0 && step_len_[c.q[0]] == 0 && step_len_[c.q[1]] == 0) continue;
-    const Quad q{true, {c.p[0], c.p[1], c.q[0], c.q[1]}};
-    const double l = relative_reach(q, u);
-    if (distance_lower_bound(q, x) > 0.5 * xi + 2 * l) continue;
-    const Verdict vd = judge(q, x, u, xi, l);
-    if (!vd.flagged) continue;
-    ee_flag_scan_[i] = k;
-    visit(q, vd);
+    scan_one(Quad{true, {c.p[0], c.p[1], c.q[0], c.q[1]}}, ee_lower_[i], ee_flag_scan_[i]);
   }
 }
 
@@ -447,16 +459,47 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
   // back to xi instead of resting at the floor, where no certificate has room) by the impulse J n alpha_i / m_i on node i, J = m_eff (v_N* - v_N), m_eff = 1 / sum alpha_i^2 / m_i. sum alpha_i = 0 keeps the linear
   // momentum, sum alpha_i x_i = d n (parallel to n) the angular momentum; the kinetic energy
   // falls (an inelastic impulse).
-  scan_ = -1;
-  changed_scan_.assign(n, -2);
-  pt_flag_scan_.assign(pt_candidates_.size(), -2);
-  ee_flag_scan_.assign(ee_candidates_.size(), -2);
+  // The carried distance bounds: valid for the same list, lowered by each node's motion since.
+  // The scan stamps run on from step to step (a stamp from an earlier step reads as "not this
+  // step"), so they are reset only with a new list or before they overflow.
+  if (lower_list_ != rebuilds_ || x_last_filter_.size() != static_cast<std::size_t>(3 * n) || scan_ > (1 << 30)) {
+    pt_lower_.assign(pt_candidates_.size(), -1.0);
+    ee_lower_.assign(ee_candidates_.size(), -1.0);
+    moved_.assign(n, 0.0);
+    lower_list_ = rebuilds_;
+    scan_ = -1;
+    changed_scan_.assign(n, -2);
+    pt_flag_scan_.assign(pt_candidates_.size(), -2);
+    ee_flag_scan_.assign(ee_candidates_.size(), -2);
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const double a = x[3 * i] - x_last_filter_[3 * i], b = x[3 * i + 1] - x_last_filter_[3 * i + 1],
+                   c = x[3 * i + 2] - x_last_filter_[3 * i + 2];
+      moved_[i] = std::sqrt(a * a + b * b + c * c);
+    }
+  }
+  x_last_filter_.assign(x, x + 3 * n);
+  scan_first_ = scan_ + 1;
   std::vector<double>& before = scratch_velocity_;
   bool copied = false;
   auto remember = [&]() {
     if (!copied) before.assign(v, v + 3 * n), copied = true;
   };
+  // The kinetic energy the filter changed (if it changed v) and the time it took.
+  auto finish = [&](bool changed) -> const FilterStats& {
+    if (changed) {
+      double dk = 0;
+      for (int i = 0; i < n; ++i) {
+        const double mi = inv_mass_[i] > 0 ? 1 / inv_mass_[i] : 0.0;
+        for (int m = 0; m < 3; ++m) dk += 0.5 * mi * (v[3 * i + m] * v[3 * i + m] - before[3 * i + m] * before[3 * i + m]);
+      }
+      filter_stats_.kinetic_change = dk;
+    }
+    filter_stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return filter_stats_;
+  };
   // the pass after the last impulse pass only counts what is left (the zone round rescans anyway)
+  bool clear = false;  // a scan found nothing flagged: every pair is settled
   for (int pass = 0; pass <= max_filter_passes; ++pass) {
     const bool last_pass = pass == max_filter_passes;
     int flagged = 0;
@@ -496,9 +539,11 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
       ++filter_stats_.impulses;
     });
     if (pass == 0) filter_stats_.flagged_pairs = flagged;
-    if (flagged == 0 || last_pass) break;
+    clear = flagged == 0;
+    if (clear || last_pass) break;
     filter_stats_.passes = pass + 1;
   }
+  if (clear) return finish(copied);
   // Rigid impact zones (Provot 1997; Bridson, Fedkiw & Anderson 2002, §7.4): the nodes of the
   // pairs still flagged are joined into zones, each moved as one rigid body over the step (its
   // linear momentum exactly and its angular momentum to O(omega dt) kept), in which no distance
@@ -547,16 +592,7 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
     filter_stats_.frozen_nodes += stopped;
     if (stopped == 0) break;
   }
-  if (copied) {
-    double dk = 0;
-    for (int i = 0; i < n; ++i) {
-      const double mi = inv_mass_[i] > 0 ? 1 / inv_mass_[i] : 0.0;
-      for (int m = 0; m < 3; ++m) dk += 0.5 * mi * (v[3 * i + m] * v[3 * i + m] - before[3 * i + m] * before[3 * i + m]);
-    }
-    filter_stats_.kinetic_change = dk;
-  }
-  filter_stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return filter_stats_;
+  return finish(copied);
 }
 
 }  // namespace contact

@@ -54,7 +54,12 @@ void ScatterSchedule::run(Body&& body) const {
   const int ncol = num_colors();
   const int* cb = color_begin.data();
   const int* bl = blocks.data();
-#pragma omp parallel if (use_threads(n))
+  if (!use_threads(n)) {  // the same blocks in the same order, without entering the runtime
+    for (int c = 0; c < ncol; ++c)
+      for (int k = cb[c]; k < cb[c + 1]; ++k) body(bl[k] * kBlock, std::min(n, (bl[k] + 1) * kBlock));
+    return;
+  }
+#pragma omp parallel
   for (int c = 0; c < ncol; ++c) {
 #pragma omp for schedule(static)
     for (int k = cb[c]; k < cb[c + 1]; ++k) {
@@ -79,8 +84,12 @@ template <class T, class Part>
 T blocked_sum(long n, long block, Part&& part) {
   const long nb = (n + block - 1) / block;
   T* p = block_partials<T>(nb).data();
-#pragma omp parallel for schedule(static) if (use_threads(n))
-  for (long b = 0; b < nb; ++b) p[b] = part(b * block, std::min(n, (b + 1) * block));
+  if (use_threads(n)) {
+#pragma omp parallel for schedule(static)
+    for (long b = 0; b < nb; ++b) p[b] = part(b * block, std::min(n, (b + 1) * block));
+  } else {  // serial: no fork-join call into the OpenMP runtime (~5 % of a small mesh's step)
+    for (long b = 0; b < nb; ++b) p[b] = part(b * block, std::min(n, (b + 1) * block));
+  }
   T s{};
   for (long b = 0; b < nb; ++b) s += p[b];
   return s;
@@ -90,8 +99,12 @@ T blocked_sum(long n, long block, Part&& part) {
 template <class Body>
 void parallel_blocks(long n, long block, Body&& body) {
   const long nb = (n + block - 1) / block;
-#pragma omp parallel for schedule(static) if (use_threads(n))
-  for (long b = 0; b < nb; ++b) body(b * block, std::min(n, (b + 1) * block));
+  if (use_threads(n)) {
+#pragma omp parallel for schedule(static)
+    for (long b = 0; b < nb; ++b) body(b * block, std::min(n, (b + 1) * block));
+  } else {
+    for (long b = 0; b < nb; ++b) body(b * block, std::min(n, (b + 1) * block));
+  }
 }
 
 // v[i] = value over [0, n).

@@ -42,7 +42,7 @@ std::pair<double, double> fold_angles(const std::string& history) {
 }
 
 void run_variant(const CaseContext& ctx, nlohmann::json scene, Variant& v) {
-  if (v.filter) scene["contact"]["separation"] = 0.1;
+  scene["contact"]["separation"] = v.filter ? 0.1 : 0.0;  // the penalty part: the filter off
   scene["time"]["end"] = v.end;
   scene["name"] = "contact_stress_" + v.name;
   const std::string dir = ctx.out_dir + "/" + v.name;
