@@ -52,6 +52,9 @@ CaseResult fem_vs_springmass_tube_case(const CaseContext& ctx) {
   r.data["wall_fem_s"] = fe.summary.value("wall_time_s", 0.0);
   r.data["steps_springmass"] = sm.summary.value("steps", 0);
   r.data["steps_fem"] = fe.summary.value("steps", 0);
+  // the closest contact gap over every step of each run (the velocity filter's floor is 0.05 h*)
+  r.data["contact_min_gap_over_h_every_step_springmass"] = sm.summary.value("contact_min_gap_over_thickness", NAN);
+  r.data["contact_min_gap_over_h_every_step_fem"] = fe.summary.value("contact_min_gap_over_thickness", NAN);
   if (!ctx.quiet)
     std::cerr << "  max node distance " << dmax << " m (" << dmax / radius << " r) after a deployment of up to " << umax
               << " m; volumes " << v_sm << " / " << v_fe << " m^3\n";
