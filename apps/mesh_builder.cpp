@@ -254,8 +254,21 @@ json mesh_report(const geometry::Mesh& mesh, const std::vector<geometry::Vec3>& 
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double search = 0.05 * (hi - lo).norm() + 1e-12;
-  const auto close = geometry::closest_nonadjacent_pair(mesh, x.data(), search);
+  // The closest non-adjacent pair within 5 % of the box diagonal. Searched outward from two mean
+  // edge lengths, doubling: every pair closer than the radius is a candidate of that search, so
+  // the first radius that finds one gives the same pair as the widest search, at the cost of
+  // the pairs within a few edges instead of within 5 % of the mesh (a 73k-triangle disc: ~100 s).
+  const double cap = 0.05 * (hi - lo).norm() + 1e-12;
+  double edge_sum = 0;
+  long edge_count = 0;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k, ++edge_count) edge_sum += (folded[t[k]] - folded[t[(k + 1) % 3]]).norm();
+  double search = std::min(cap, edge_count > 0 ? 2 * edge_sum / edge_count : cap);
+  auto close = geometry::closest_nonadjacent_pair(mesh, x.data(), search);
+  while (!std::isfinite(close.distance) && search < cap) {
+    search = std::min(cap, 2 * search);
+    close = geometry::closest_nonadjacent_pair(mesh, x.data(), search);
+  }
   j["min_nonadjacent_distance"] = std::isfinite(close.distance) ? json(close.distance) : json(nullptr);
   j["min_nonadjacent_search_radius"] = search;
   j["envelope_radius_about_z"] = rmax;
