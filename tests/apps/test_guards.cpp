@@ -6,6 +6,7 @@
 #include "scene_errors.hpp"
 #include "apps/json_section.hpp"
 #include "apps/mesh_builder.hpp"
+#include "geometry/proximity.hpp"
 
 #include <boost/test/unit_test.hpp>
 
@@ -133,6 +134,34 @@ BOOST_AUTO_TEST_CASE(contact_candidates_are_estimated_before_any_list) {
   lifted.allow_large = true;
   BOOST_CHECK_NO_THROW(check_contact_candidates(huge, 0.002, 50, "s.json", "contact.skin", lifted));
   BOOST_CHECK_NO_THROW(check_contact_candidates(near, 0.002, 0, "s.json", "contact.thickness", WorkLimits{}));
+}
+
+// inflate mesh's report searches the closest non-adjacent pair outward from two mean edge
+// lengths (a 73k-triangle disc took ~1 min with the 5 %-of-diagonal search at once): the same
+// distance as the widest search, on a flat disc (the closest pair a few edges apart) and on the
+// folded one-fold tube (the layers 0.5 mm apart), with a radius no wider than the cap.
+BOOST_AUTO_TEST_CASE(mesh_report_finds_the_closest_pair_of_the_widest_search) {
+  const char* scenes[] = {
+      R"({"mesh": {"shape": "disc", "radius": 0.1, "edge_length": 0.004}})",
+      R"({"mesh": {"shape": "tube", "radius": 0.012, "length": 0.2, "edge_length": 0.004, "compartments": 2},
+          "fold": {"pattern": "zfold", "links": 2, "fold_angles_deg": [40], "layer_gap": 0.0005}})"};
+  for (const char* text : scenes) {
+    const MeshScene sc = parse_mesh_scene(text, "s.json");
+    const geometry::Mesh mesh = build_mesh(sc.mesh, sc.file);
+    const std::vector<geometry::Vec3> folded = build_folded(mesh, sc.mesh, sc.fold, sc.file);
+    const nlohmann::json j = mesh_report(mesh, folded);
+    std::vector<double> x;
+    geometry::Vec3 lo = folded.front(), hi = folded.front();
+    for (const auto& p : folded) x.insert(x.end(), {p.x(), p.y(), p.z()}), lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const double cap = 0.05 * (hi - lo).norm() + 1e-12;
+    const double widest = geometry::closest_nonadjacent_pair(mesh, x.data(), cap).distance;
+    BOOST_TEST_CONTEXT(text) {
+      BOOST_TEST(std::isfinite(widest));
+      BOOST_TEST(j.at("min_nonadjacent_distance").get<double>() == widest);
+      BOOST_TEST(j.at("min_nonadjacent_search_radius").get<double>() <= cap);
+      BOOST_TEST(j.at("min_nonadjacent_search_radius").get<double>() >= widest);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_SUITE_END()
