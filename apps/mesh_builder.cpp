@@ -257,7 +257,7 @@ json mesh_report(const geometry::Mesh& mesh, const std::vector<geometry::Vec3>& 
   // The closest non-adjacent pair within 5 % of the box diagonal. Searched outward from two mean
   // edge lengths, doubling: every pair closer than the radius is a candidate of that search, so
   // the first radius that finds one gives the same pair as the widest search, at the cost of
-  // the pairs within a few edges instead of within 5 % of the mesh (a 73k-triangle disc: ~100 s).
+  // the pairs within a few edges instead of within 5 % of the mesh (73 576-triangle disc: 58 s -> 7 s).
   const double cap = 0.05 * (hi - lo).norm() + 1e-12;
   double edge_sum = 0;
   long edge_count = 0;

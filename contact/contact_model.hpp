@@ -253,7 +253,6 @@ class ContactModel {
   std::vector<double> x_last_filter_;        // positions of the last call
   std::vector<double> moved_;                // #nodes |x_n - x_last_filter_| [m]
   long lower_list_ = -1;                     // rebuilds_ when the bounds were made (another list: none)
-  std::vector<std::array<int, 2>> unsafe_;  // (kind 0 pt / 1 ee, candidate index)
   FilterStats filter_stats_;
 };
 

@@ -242,8 +242,8 @@ bool slab_certificate(const Quad& q, const double* x, const double* u, const dou
 
 Verdict judge(const Quad& q, const double* x, const double* u, double xi, double l) {
   Verdict v;
-  double alpha[4], n[3];
-  v.d0 = quad_distance(q, x, u, 0.0, alpha, n);
+  double n[3];
+  v.d0 = quad_distance(q, x, u, 0.0, nullptr, n);
   // Above xi / 2 the floor is xi / 2 and the pair is flagged once it may lose half of its gap
   // above the floor: the impulses (filter_velocities) aim at xi, so an impulse leaves a margin of
   // at least xi / 4 (0.05 xi at the floor) to the flag, room for a sliding pair's certificate.
@@ -302,7 +302,9 @@ void ContactModel::for_each_unsafe(const double* x, const double* u, Visit visit
       lower -= m_first + m_second;  // NaN or -1 - ...: no bound
     }
     if (l_first == 0 && l_second == 0) return;
-    // the full steps l_first + l_second bound the relative reach l (judge: clear if d0 > xi/2 + 2 l)
+    // L = l_first + l_second (the largest node step of each primitive) bounds the change of the
+    // distance over the step as l does, so d0 >= lower > xi/2 + 2 L clears the pair as judge's
+    // first test would (d0 - L > target = (xi/2 + d0) / 2)
     if (first && lower > 0.5 * xi + 2 * (l_first + l_second)) return;
     const double l = relative_reach(q, u);
     const double bound = distance_lower_bound(q, x);
@@ -457,8 +459,9 @@ const FilterStats& ContactModel::filter_velocities(const double* x, double* v, d
   // pair may use up half of its spare gap above xi in this step) or, inside xi, to
   // +0.1 (xi - d0) / dt (it recedes by a tenth of its deficit: pairs held by the filter drift
   // back to xi instead of resting at the floor, where no certificate has room) by the impulse J n alpha_i / m_i on node i, J = m_eff (v_N* - v_N), m_eff = 1 / sum alpha_i^2 / m_i. sum alpha_i = 0 keeps the linear
-  // momentum, sum alpha_i x_i = d n (parallel to n) the angular momentum; the kinetic energy
-  // falls (an inelastic impulse).
+  // momentum, sum alpha_i x_i = d n (parallel to n) the angular momentum; an approaching pair's
+  // impulse is inelastic (the kinetic energy falls), a receding one inside xi may add a little
+  // (booked by CentralDifference::apply_filter like the rest).
   // The carried distance bounds: valid for the same list, lowered by each node's motion since.
   // The scan stamps run on from step to step (a stamp from an earlier step reads as "not this
   // step"), so they are reset only with a new list or before they overflow.
