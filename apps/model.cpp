@@ -487,7 +487,7 @@ contact::ContactParams contact_parameters(const Model& model, const std::vector<
   // (ContactParams::adaptive_skin): on the stowed reflector lens (edges 0.3 m, h* 0.25 mm, layers
   // 1 mm apart) l_mean / 4 = 75 mm stored ~90 terms per triangle.
   if (cp.skin < 0) {
-    cp.skin = std::max(0.5 * cp.thickness, 0.25 * geometry::mean_edge_length(model.mesh));
+    cp.skin = std::max(0.5 * cp.thickness, 0.5 * geometry::mean_edge_length(model.mesh));
     cp.adaptive_skin = true;
   }
   // A skin or thickness of the mesh's size makes nearly every pair a candidate (memory ~ n^2):

@@ -323,7 +323,8 @@ contact::ContactParams parse_contact_section(Section& m) {
   c.friction_velocity = m.number("friction_velocity", c.friction_velocity);
   c.inside_tolerance = m.number("inside_tolerance", c.inside_tolerance);
   c.exclude_rings = static_cast<int>(m.integer("exclude_rings", 0, 0, 1000));  // rings of a few elements
-  c.cell_factor = m.number("cell_factor", c.cell_factor);
+  // the grid (and its cell size) gave way to a tree of the triangles on 2026-12-22
+  if (m.has("cell_factor")) m.fail("cell_factor", "is no longer a key: the broad phase has no grid cells (contact/README.md §5)");
   // The velocity filter is on in every scene with contact (contact/README.md §7: no layer passes
   // through another by construction); 0 turns it off (the penalty alone).
   c.separation = m.number("separation", kSceneSeparation);

@@ -11,7 +11,7 @@
 // calls); reported: the mean (amortised) time per call including the rebuilds, the number of
 // calls per rebuild and the ratio to the internal force.
 // One thread. Not a test: timings never pass or fail.
-// Usage: bench_contact [--quick] [--cell CELL_FACTOR (default 1)] [--skin SKIN (units of h*, default 0.5)]
+// Usage: bench_contact [--quick] [--skin SKIN (units of h*, default 0.5)]
 //                      [--hl HL (h* / cell, default 0.5)] [--crease ANGLE_DEG (ContactParams::crease_angle)]
 
 #include "contact/contact_model.hpp"
@@ -84,10 +84,9 @@ double slope(const std::vector<double>& n, const std::vector<double>& t) {
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as they are measured, also into a file
   bool quick = false;
-  double cell_factor = 1.0, skin_factor = 0.5, h_over_l = 0.5, crease_deg = -1;
+  double skin_factor = 0.5, h_over_l = 0.5, crease_deg = -1;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) quick = true;
-    if (std::strcmp(argv[i], "--cell") == 0 && i + 1 < argc) cell_factor = std::atof(argv[++i]);
     if (std::strcmp(argv[i], "--skin") == 0 && i + 1 < argc) skin_factor = std::atof(argv[++i]);
     if (std::strcmp(argv[i], "--hl") == 0 && i + 1 < argc) h_over_l = std::atof(argv[++i]);
     if (std::strcmp(argv[i], "--crease") == 0 && i + 1 < argc) crease_deg = std::atof(argv[++i]);
@@ -121,7 +120,6 @@ int main(int argc, char** argv) {
       p.thickness = h;
       p.stiffness = contact::default_stiffness(ref, mm.material.youngs_modulus, mm.material.thickness);
       p.damping_ratio = 0.5;
-      p.cell_factor = cell_factor;
       if (crease_deg >= 0) p.crease_angle = crease_deg * M_PI / 180;
       contact::ContactModel model(ref, p);
       model.set_masses(springmass::lumped_masses(ref, mm.material.density * mm.material.thickness));

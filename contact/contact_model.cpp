@@ -67,6 +67,21 @@ ContactModel::ContactModel(const geometry::Mesh& mesh, ContactParams params) : p
       vertex_weight_[edges_[e][1]] -= edge_weight_[e];
     }
   }
+  {
+    // ownership for the broad phase: each node and each edge is owned by the lowest-numbered
+    // triangle that contains it; nodes of no triangle (cable nodes) are loose
+    std::vector<char> node_seen(num_nodes_, 0), edge_seen(edges_.size(), 0);
+    owned_.assign(triangles_.size(), Owned{});
+    for (std::size_t t = 0; t < triangles_.size(); ++t)
+      for (int m = 0; m < 3; ++m) {
+        Owned& o = owned_[t];
+        const int a = triangles_[t][m], e = tri_edges_[t][m];
+        if (!node_seen[a]) node_seen[a] = 1, o.node[o.nodes++] = a;
+        if (!edge_seen[e]) edge_seen[e] = 1, o.edge[o.edges++] = e;
+      }
+    for (int a = 0; a < num_nodes_; ++a)
+      if (!node_seen[a]) loose_nodes_.push_back(a);
+  }
   if (params_.exclude_rings > 0) {
     // adjacency, then breadth-first search to depth exclude_rings from every node
     std::vector<std::vector<int>> adj(num_nodes_);
@@ -135,103 +150,177 @@ bool ContactModel::excluded_edge_edge(int e, int g) const {
          within_rings(p[1], q[1]);
 }
 
-// Triangle boxes inflated by `inflation`, raw edge boxes, edge midpoints, the largest edge half
-// extent per axis and the hash cell size.
+// Triangle boxes inflated by `inflation` (the point-triangle test), edge boxes inflated by half
+// of it (two such boxes overlap iff one edge's raw box, inflated by `inflation`, overlaps the
+// other's raw box: the edge-edge test), and the boxes of the broad phase's tree: triangles and
+// loose nodes inflated by half of it plus a rounding slack, so that the tree's overlaps include
+// every pair either test passes however the sums round.
 void ContactModel::compute_boxes(const double* x, double inflation) {
-  const double h = inflation;
+  const double h = inflation, half = 0.5 * inflation;
+  double xmax = 0;
+  for (int i = 0; i < 3 * num_nodes_; ++i) {  // a NaN, once met, stays
+    const double v = std::abs(x[i]);
+    xmax = v > xmax || v != v ? v : xmax;
+  }
+  const double tree_half = half + 8 * DBL_EPSILON * (xmax + h);
   tri_boxes_.resize(triangles_.size());
+  tree_boxes_.resize(triangles_.size() + loose_nodes_.size());
   for (std::size_t t = 0; t < triangles_.size(); ++t) {
     const double* a = x + 3 * triangles_[t][0];
     const double* b = x + 3 * triangles_[t][1];
     const double* c = x + 3 * triangles_[t][2];
     Box& bx = tri_boxes_[t];
+    Box& tb = tree_boxes_[t];
     for (int m = 0; m < 3; ++m) {
-      bx.lo[m] = std::min(a[m], std::min(b[m], c[m])) - h;
-      bx.hi[m] = std::max(a[m], std::max(b[m], c[m])) + h;
+      const double lo = std::min(a[m], std::min(b[m], c[m])), hi = std::max(a[m], std::max(b[m], c[m]));
+      bx.lo[m] = lo - h, bx.hi[m] = hi + h;
+      tb.lo[m] = lo - tree_half, tb.hi[m] = hi + tree_half;
     }
   }
+  for (std::size_t k = 0; k < loose_nodes_.size(); ++k) {
+    const double* a = x + 3 * loose_nodes_[k];
+    Box& tb = tree_boxes_[triangles_.size() + k];
+    for (int m = 0; m < 3; ++m) tb.lo[m] = a[m] - tree_half, tb.hi[m] = a[m] + tree_half;
+  }
   edge_boxes_.resize(edges_.size());
-  edge_mid_.resize(3 * edges_.size());
-  for (double& e : edge_half_extent_) e = 0;
-  double length_sum = 0;
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const double* a = x + 3 * edges_[e][0];
     const double* b = x + 3 * edges_[e][1];
     Box& bx = edge_boxes_[e];
-    double l2 = 0;
     for (int m = 0; m < 3; ++m) {
-      bx.lo[m] = std::min(a[m], b[m]);
-      bx.hi[m] = std::max(a[m], b[m]);
-      l2 += (b[m] - a[m]) * (b[m] - a[m]);
-      edge_mid_[3 * e + m] = 0.5 * (a[m] + b[m]);
-      edge_half_extent_[m] = std::max(edge_half_extent_[m], 0.5 * (bx.hi[m] - bx.lo[m]));
+      bx.lo[m] = std::min(a[m], b[m]) - half;
+      bx.hi[m] = std::max(a[m], b[m]) + half;
     }
-    length_sum += std::sqrt(l2);
   }
-  const double mean_edge = edges_.empty() ? 0.0 : length_sum / edges_.size();
-  stats_.cell_size = params_.cell_factor * std::max(h, mean_edge);
+  // a non-finite coordinate makes xmax NaN or infinite
+  if (!std::isfinite(xmax) || !std::isfinite(tree_half))
+    throw std::invalid_argument("ContactModel::add_forces: non-finite positions");
 }
 
-// Candidates: node a and triangle t if x_a lies in t's box inflated by r; edges e < g if g's
-// box overlaps e's box inflated by r (r = h* for skin = 0, else h* + skin + rounding slack).
-void ContactModel::broad_phase_hash(const double* x, double r) {
+// The candidates in the order of the brute-force loops (point-triangle by triangle, then node;
+// edge-edge by first, then second edge), whatever index found them: the forces are summed in
+// that order, so the results do not depend on the broad phase, its cell size or its tree to the
+// last bit. Counting sort by the leading index, insertion sort of the few entries that share it.
+namespace {
+template <class C, class Key>
+void insertion_sort(C* begin, C* end, Key key) {
+  for (C* i = begin + 1; i < end; ++i) {
+    const C v = *i;
+    C* j = i;
+    for (; j > begin && key(*(j - 1)) > key(v); --j) *j = *(j - 1);
+    *j = v;
+  }
+}
+}  // namespace
+
+// Counting sort of n candidates by key (in [0, num_keys)), then insertion sort of each key's
+// few entries by the second index: the order of the brute-force loops.
+template <class C, class Key, class Second>
+void ContactModel::sort_candidates(std::vector<C>& list, std::vector<C>& scratch, std::size_t num_keys, Key key,
+                                   Second second) {
+  count_.assign(num_keys + 1, 0);
+  for (const C& c : list) ++count_[key(c) + 1];
+  for (std::size_t k = 0; k < num_keys; ++k) count_[k + 1] += count_[k];
+  scratch.resize(list.size());
+  for (const C& c : list) scratch[count_[key(c)]++] = c;
+  list.swap(scratch);
+  int begin = 0;  // count_[k] is now the end of key k's range
+  for (std::size_t k = 0; k < num_keys; ++k) {
+    const int end = count_[k];
+    if (end - begin > 1) insertion_sort(list.data() + begin, list.data() + end, second);
+    begin = end;
+  }
+}
+
+// Candidates: node a and triangle t if x_a lies in t's box inflated by r; edges e < g if their
+// boxes inflated by r/2 overlap (r = h* for skin = 0, else h* + skin + rounding slack); both
+// found from the overlapping pairs of the tree of triangle boxes (and loose nodes) inflated by
+// r/2. A node is tested against the triangles that meet the triangle owning it, an edge against
+// the edges owned by the triangles that meet its owner: a node in t's box inflated by r lies in
+// its owner's box, and that box inflated by r/2 meets t's inflated by r/2 (likewise for edges),
+// so every candidate is found, and from one pair of triangles only (no duplicates).
+void ContactModel::broad_phase_tree(const double* x, double r) {
   compute_boxes(x, r);
-  if (!(std::isfinite(stats_.cell_size)))
-    throw std::invalid_argument("ContactModel::add_forces: non-finite positions");
-  // Point index: a dense uniform grid over the bounding box (contiguous x-rows), or the spatial
-  // hash if the box is too sparse for <= max_cells cells (e.g. far-apart parts). Both report
-  // every point inside a query box exactly once (no stamps).
+  tree_.update(tree_boxes_.data(), tree_boxes_.size());
+  gather_slots(x);
   const bool rings = params_.exclude_rings > 0;
-  auto max_cells = [](std::size_t n) { return 8 * n + 4096; };
-  // point-triangle: nodes queried with each triangle's inflated box
-  auto collect_pt = [&](const auto& query) {
-    for (int t = 0; t < static_cast<int>(triangles_.size()); ++t) {
-      const auto& tri = triangles_[t];
-      query(tri_boxes_[t], [&](int a) {
-        if (rings ? excluded_node_triangle(a, t) : (tri[0] == a || tri[1] == a || tri[2] == a)) return;
-        pt_candidates_.push_back({a, t, {tri[0], tri[1], tri[2]}});
-      });
-    }
+  const SlotNode* sn = slot_nodes_.data();
+  const SlotEdge* se = slot_edges_.data();
+  auto try_node = [&](const SlotNode& a, const Slot& t) {  // node a against triangle t
+    const Box& b = t.box;
+    const bool in = (a.p[0] >= b.lo[0]) & (a.p[0] <= b.hi[0]) & (a.p[1] >= b.lo[1]) & (a.p[1] <= b.hi[1]) &
+                    (a.p[2] >= b.lo[2]) & (a.p[2] <= b.hi[2]);
+    if (!in) return;
+    if (rings ? excluded_node_triangle(a.id, t.triangle) : (t.nodes_of[0] == a.id || t.nodes_of[1] == a.id || t.nodes_of[2] == a.id))
+      return;
+    pt_candidates_.push_back({a.id, t.triangle, {t.nodes_of[0], t.nodes_of[1], t.nodes_of[2]}});
   };
-  if (node_grid_.build(x, static_cast<std::size_t>(num_nodes_), stats_.cell_size, max_cells(num_nodes_))) {
-    collect_pt([&](const Box& q, auto&& visit) { node_grid_.query(q, visit); });
-  } else {
-    node_hash_.build(x, static_cast<std::size_t>(num_nodes_), stats_.cell_size);
-    collect_pt([&](const Box& q, auto&& visit) { node_hash_.query_once(q, visit); });
-  }
-  // edge-edge: edge midpoints in the index. Edge g's box overlaps edge e's box inflated by r
-  // only if g's midpoint lies in e's box inflated by r + the largest half extent of an edge
-  // box (per axis); the exact box test follows. Each pair once (second > first).
-  auto collect_ee = [&](const auto& query) {
-    for (int e = 0; e < static_cast<int>(edges_.size()); ++e) {
-      Box q = edge_boxes_[e], reach = q;
-      for (int m = 0; m < 3; ++m) {
-        q.lo[m] -= r, q.hi[m] += r;
-        reach.lo[m] = q.lo[m] - edge_half_extent_[m], reach.hi[m] = q.hi[m] + edge_half_extent_[m];
-      }
-      const auto& pe = edges_[e];
-      query(reach, [&](int g) {
-        if (g <= e || !overlap(edge_boxes_[g], q)) return;
-        const auto& pg = edges_[g];
-        if (rings ? excluded_edge_edge(e, g)
-                  : (pe[0] == pg[0] || pe[0] == pg[1] || pe[1] == pg[0] || pe[1] == pg[1]))
-          return;
-        ee_candidates_.push_back({e, g, {pe[0], pe[1]}, {pg[0], pg[1]}});
-      });
-    }
+  auto try_edges = [&](const SlotEdge& e, const SlotEdge& g) {
+    if (!overlap(e.box, g.box)) return;
+    if (rings ? excluded_edge_edge(e.id, g.id)
+              : (e.p[0] == g.p[0] || e.p[0] == g.p[1] || e.p[1] == g.p[0] || e.p[1] == g.p[1]))
+      return;
+    if (e.id < g.id)
+      ee_candidates_.push_back({e.id, g.id, {e.p[0], e.p[1]}, {g.p[0], g.p[1]}});
+    else
+      ee_candidates_.push_back({g.id, e.id, {g.p[0], g.p[1]}, {e.p[0], e.p[1]}});
   };
-  if (edge_grid_.build(edge_mid_.data(), edges_.size(), stats_.cell_size, max_cells(edges_.size()))) {
-    collect_ee([&](const Box& q, auto&& visit) { edge_grid_.query(q, visit); });
-  } else {
-    edge_hash_.build(edge_mid_.data(), edges_.size(), stats_.cell_size);
-    collect_ee([&](const Box& q, auto&& visit) { edge_hash_.query_once(q, visit); });
+  const Slot* slot = slots_.data();
+  tree_.for_each_overlapping_slot_pair([&](int i, int j) {
+    const Slot& A = slot[i];
+    const Slot& B = slot[j];
+    if (B.triangle >= 0)
+      for (int k = A.node_begin; k < A.node_begin + A.nodes; ++k) try_node(sn[k], B);
+    if (A.triangle >= 0)
+      for (int k = B.node_begin; k < B.node_begin + B.nodes; ++k) try_node(sn[k], A);
+    for (int k = A.edge_begin; k < A.edge_begin + A.edges; ++k)
+      for (int m = B.edge_begin; m < B.edge_begin + B.edges; ++m) try_edges(se[k], se[m]);
+  });
+  sort_candidates(pt_candidates_, pt_sorted_, triangles_.size(), [](const PtCandidate& c) { return c.triangle; },
+                  [](const PtCandidate& c) { return c.node; });
+  sort_candidates(ee_candidates_, ee_sorted_, edges_.size(), [](const EeCandidate& c) { return c.first; },
+                  [](const EeCandidate& c) { return c.second; });
+}
+
+// The tree's items in its leaf order, each with what the pair tests read: the triangle's box
+// inflated by r and nodes, the owned nodes' positions, the owned edges' boxes (compute_boxes'
+// values, so the tests are those of brute force to the bit).
+void ContactModel::gather_slots(const double* x) {
+  const std::vector<int>& order = tree_.order();
+  const int num_tri = static_cast<int>(triangles_.size());
+  slots_.resize(order.size());
+  slot_nodes_.clear();
+  slot_edges_.clear();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int item = order[k];
+    Slot& s = slots_[k];
+    s.node_begin = static_cast<int>(slot_nodes_.size());
+    s.edge_begin = static_cast<int>(slot_edges_.size());
+    if (item >= num_tri) {  // a loose node: no triangle, owns itself
+      const int a = loose_nodes_[item - num_tri];
+      s.triangle = -1;
+      s.nodes = 1, s.edges = 0;
+      slot_nodes_.push_back({{x[3 * a], x[3 * a + 1], x[3 * a + 2]}, a});
+      continue;
+    }
+    const Owned& o = owned_[item];
+    s.triangle = item;
+    s.box = tri_boxes_[item];
+    for (int m = 0; m < 3; ++m) s.nodes_of[m] = triangles_[item][m];
+    s.nodes = o.nodes, s.edges = o.edges;
+    for (int m = 0; m < o.nodes; ++m) {
+      const int a = o.node[m];
+      slot_nodes_.push_back({{x[3 * a], x[3 * a + 1], x[3 * a + 2]}, a});
+    }
+    for (int m = 0; m < o.edges; ++m) {
+      const int e = o.edge[m];
+      slot_edges_.push_back({edge_boxes_[e], e, {edges_[e][0], edges_[e][1]}});
+    }
   }
-  stats_.used_hash_fallback = node_grid_.num_cells() == 0 && num_nodes_ > 0;
 }
 
 void ContactModel::broad_phase_brute(const double* x, double r) {
   compute_boxes(x, r);
-  stats_.cell_size = 0;
   for (int t = 0; t < static_cast<int>(triangles_.size()); ++t) {
     const auto& tri = triangles_[t];
     for (int a = 0; a < num_nodes_; ++a) {
@@ -242,13 +331,10 @@ void ContactModel::broad_phase_brute(const double* x, double r) {
         pt_candidates_.push_back({a, t, {tri[0], tri[1], tri[2]}});
     }
   }
-  for (int e = 0; e < static_cast<int>(edges_.size()); ++e) {
-    Box q = edge_boxes_[e];
-    for (int m = 0; m < 3; ++m) q.lo[m] -= r, q.hi[m] += r;
+  for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
     for (int g = e + 1; g < static_cast<int>(edges_.size()); ++g)
-      if (overlap(edge_boxes_[g], q) && !excluded_edge_edge(e, g))
+      if (overlap(edge_boxes_[g], edge_boxes_[e]) && !excluded_edge_edge(e, g))
         ee_candidates_.push_back({e, g, {edges_[e][0], edges_[e][1]}, {edges_[g][0], edges_[g][1]}});
-  }
 }
 
 // Keeps the box candidates whose closest-point distance at x is < r and derives the node-edge
@@ -362,6 +448,20 @@ void ContactModel::exact_filter(const double* x, double r) {
       if (d2 < r2) pp_candidates_.push_back({a, v, vertex_weight_[v]});
     }
   }
+  // the edges of the stored edge-edge terms, and their triangles: the only crease weights (and
+  // normals) the narrow phase reads, so the only ones it computes per call
+  edge_mark_.assign(edges_.size(), 0);
+  tri_mark_.assign(triangles_.size(), 0);
+  crease_edges_.clear();
+  crease_tris_.clear();
+  for (const EeCandidate& c : ee_candidates_)
+    for (int e : {c.first, c.second}) {
+      if (edge_mark_[e]) continue;
+      edge_mark_[e] = 1;
+      crease_edges_.push_back(e);
+      for (int t : edge_tris_[e])
+        if (t >= 0 && !tri_mark_[t]) tri_mark_[t] = 1, crease_tris_.push_back(t);
+    }
 }
 
 void ContactModel::rebuild_candidates(const double* x, double inflation, double* adaptive_skin, double slack) {
@@ -374,7 +474,7 @@ void ContactModel::rebuild_candidates(const double* x, double inflation, double*
   if (params_.broad_phase == BroadPhase::brute_force)
     broad_phase_brute(x, inflation);
   else
-    broad_phase_hash(x, inflation);
+    broad_phase_tree(x, inflation);
   stats_.box_point_triangle_candidates = pt_candidates_.size();
   stats_.box_edge_edge_candidates = ee_candidates_.size();
   if (adaptive_skin != nullptr) {  // choose the skin, keep the terms within h* + it
@@ -506,7 +606,7 @@ void ContactModel::narrow_phase(const double* x, const double* v, double* f) {
     crease_inv_width_ = 1.0 / (crease_cos_lo_ - std::cos(params_.crease_angle));
     tri_normal_.resize(3 * triangles_.size());
     tri_inv_area2_.resize(triangles_.size());
-    for (std::size_t t = 0; t < triangles_.size(); ++t) {
+    for (const int t : crease_tris_) {
       double e1[3], e2[3], n[3];
       kernels_detail::sub(x + 3 * triangles_[t][1], x + 3 * triangles_[t][0], e1);
       kernels_detail::sub(x + 3 * triangles_[t][2], x + 3 * triangles_[t][0], e2);
@@ -516,7 +616,7 @@ void ContactModel::narrow_phase(const double* x, const double* v, double* f) {
       for (int m = 0; m < 3; ++m) tri_normal_[3 * t + m] = n[m] * inv;
     }
     edge_omega_.resize(edges_.size());
-    for (int e = 0; e < static_cast<int>(edges_.size()); ++e) edge_omega_[e] = crease_weight(x, e, nullptr);
+    for (const int e : crease_edges_) edge_omega_[e] = crease_weight(x, e, nullptr);
   } else {
     edge_omega_.assign(edges_.size(), 1.0);
   }
@@ -561,8 +661,6 @@ void ContactModel::add_forces(const double* x, const double* v, double* f) {
   const double h = params_.thickness, s = params_.skin, zeta = params_.damping_ratio;
   if (v != nullptr && zeta > 0 && inv_mass_.empty())
     throw std::logic_error("ContactModel::add_forces: damping_ratio > 0 needs nodal masses (call set_masses)");
-  const double cell_size = stats_.cell_size;
-  const bool fallback = stats_.used_hash_fallback;
   const ContactStats zero;
   stats_ = zero;
   active_.clear();
@@ -585,8 +683,6 @@ void ContactModel::add_forces(const double* x, const double* v, double* f) {
     // rebuild at x, in another order. slack = 16 eps (max|X| + h* + s) covers the rounding of the
     // distances and of |x - X|. NaN positions force a rebuild (which throws).
     // With the adaptive skin the list's own skin skin_ (<= s) takes the place of s above.
-    stats_.cell_size = cell_size;  // of the last rebuild
-    stats_.used_hash_fallback = fallback;
     bool rebuild = !candidates_valid_ || x_rebuild_.size() != static_cast<std::size_t>(3 * num_nodes_);
     if (!rebuild) {
       stats_.max_displacement = displacement_since_rebuild(x);

@@ -22,9 +22,9 @@
 // (Euclidean) since the last rebuild, with identical results (contact/README.md §5). It
 // allocates nothing once its buffers have grown to the size the configuration needs.
 
+#include "contact/box_tree.hpp"
 #include "contact/kernels.hpp"
 #include "contact/params.hpp"
-#include "contact/spatial_hash.hpp"
 #include "geometry/mesh.hpp"
 
 #include <array>
@@ -65,7 +65,6 @@ struct ContactStats {
   std::size_t edge_edge_candidates = 0;
   std::size_t point_edge_candidates = 0;
   std::size_t point_point_candidates = 0;
-  double cell_size = 0;             // hash cell edge [m] of the last rebuild (0 for brute force)
   double broad_phase_seconds = 0;   // displacement check, boxes, hash build and queries [s]
   double narrow_phase_seconds = 0;  // box filter of stored candidates, proximity tests, forces [s]
   // Verlet list (skin > 0; with skin = 0 every call rebuilds and the stored list is the
@@ -76,9 +75,6 @@ struct ContactStats {
   std::size_t stored_edge_edge_candidates = 0;
   std::size_t box_point_triangle_candidates = 0;  // of the last rebuild: box tests passed (before
   std::size_t box_edge_edge_candidates = 0;       // the exact distance filter)
-  // the last rebuild indexed the nodes in the spatial hash (bounding box too sparse for the
-  // dense grid) instead of the uniform grid
-  bool used_hash_fallback = false;
   double list_skin = 0;  // skin of the stored list [m] (ContactParams::skin, or the adaptive choice)
   int active_pairs() const { return point_triangle_pairs + edge_edge_pairs + point_edge_pairs + point_point_pairs; }
 };
@@ -173,9 +169,11 @@ class ContactModel {
   // the boxes were built with in, the chosen skin out (the filter then at h* + it + slack).
   void rebuild_candidates(const double* x, double inflation, double* adaptive_skin = nullptr, double slack = 0);
   void candidate_distances(const double* x, double r);
-  void broad_phase_hash(const double* x, double inflation);
+  void broad_phase_tree(const double* x, double inflation);
   void broad_phase_brute(const double* x, double inflation);
   void compute_boxes(const double* x, double inflation);
+  template <class C, class Key, class Second>
+  void sort_candidates(std::vector<C>& list, std::vector<C>& scratch, std::size_t num_keys, Key key, Second second);
   double displacement_since_rebuild(const double* x) const;
   bool excluded_node_triangle(int a, int t) const;
   bool excluded_edge_edge(int e, int g) const;
@@ -199,7 +197,11 @@ class ContactModel {
   std::vector<double> edge_sign_;
   std::vector<double> tri_normal_;   // per call: #triangles*3 unit normals
   std::vector<double> tri_inv_area2_;  // per call: 1/|(x_j - x_i) x (x_k - x_i)| [1/m^2]
-  std::vector<double> edge_omega_;     // per call: crease weight of every edge
+  std::vector<double> edge_omega_;     // per call: crease weight of the crease edges
+  // of the stored list (exact_filter): the edges of its edge-edge terms and their triangles, the
+  // only ones whose crease weights and normals a call needs
+  std::vector<int> crease_edges_, crease_tris_;
+  std::vector<char> edge_mark_, tri_mark_;  // scratch of exact_filter
   double crease_cos_lo_ = 1, crease_inv_width_ = 0;
   // omega of edge e at the current normals; grad (if not null) gets d omega/dx for the nodes of
   // the two triangles (6 rows: triangle 0's nodes, then triangle 1's)
@@ -207,12 +209,43 @@ class ContactModel {
 
   // per-call buffers (capacity reused)
   std::vector<Box> tri_boxes_, edge_boxes_;
-  std::vector<double> edge_mid_;  // #edges*3 edge midpoints [m]
-  double edge_half_extent_[3] = {0, 0, 0};  // largest half extent of an edge box per axis [m]
-  UniformGrid node_grid_, edge_grid_;
-  SpatialHash node_hash_, edge_hash_;  // fallback for sparse configurations
+  std::vector<Box> tree_boxes_;  // triangles, then loose nodes, inflated by half the reach (+ slack)
+  BoxTree tree_;                 // of tree_boxes_, refitted at every rebuild
+  // broad-phase ownership: the nodes and sides of triangle t of which it is the lowest-numbered
+  // triangle
+  struct Owned {
+    int node[3], edge[3];
+    int nodes = 0, edges = 0;
+  };
+  std::vector<Owned> owned_;
+  // The tree's items in its leaf order (gather_slots, every rebuild): what the pair tests read,
+  // nearly sequentially.
+  struct Slot {
+    Box box;              // the triangle's box inflated by r (unset for a loose node)
+    int triangle;         // triangle index, -1 for a loose node
+    int nodes_of[3];      // the triangle's nodes
+    int node_begin, nodes;  // its owned nodes in slot_nodes_
+    int edge_begin, edges;  // its owned edges in slot_edges_
+  };
+  struct SlotNode {
+    double p[3];  // position [m]
+    int id;
+  };
+  struct SlotEdge {
+    Box box;  // inflated by r/2
+    int id;
+    int p[2];
+  };
+  std::vector<Slot> slots_;
+  std::vector<SlotNode> slot_nodes_;
+  std::vector<SlotEdge> slot_edges_;
+  void gather_slots(const double* x);
+  std::vector<int> loose_nodes_;  // nodes of no triangle (e.g. cable nodes), in the tree after the triangles
   std::vector<PtCandidate> pt_candidates_;
   std::vector<EeCandidate> ee_candidates_;
+  std::vector<PtCandidate> pt_sorted_;  // rebuild scratch of sort_candidates
+  std::vector<EeCandidate> ee_sorted_;
+  std::vector<int> count_;
   std::vector<PeCandidate> pe_candidates_;
   std::vector<PpCandidate> pp_candidates_;
   std::vector<int> by_node_start_, by_node_;  // rebuild scratch: stored PT candidates grouped by node

@@ -41,10 +41,6 @@ void ContactParams::validate() const {
   if (!(crease_angle >= 0 && crease_angle < 3.14159265358979323846))
     bad("crease_angle", "must be in [0, pi)", crease_angle);
   if (exclude_rings < 0) bad("exclude_rings", "must be >= 0", exclude_rings);
-  // Bounded work per query: a candidate box spans ~2 cells at cell_factor 1, (2 / cell_factor)^3
-  // cells below it (8e3 at 0.1, 8e27 at 1e-9: a run that never ends); above 10 every cell holds
-  // ~10^3 x the points of one and the grid degenerates into the O(n^2) loop.
-  if (!(cell_factor >= 0.1 && cell_factor <= 10)) bad("cell_factor", "must be in [0.1, 10]", cell_factor);
   if (!(skin >= 0) || !std::isfinite(skin)) bad("skin", "must be >= 0 and finite", skin);
   if (!(separation >= 0 && separation < 1)) bad("separation", "must be in [0, 1)", separation);
 }

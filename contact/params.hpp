@@ -11,7 +11,7 @@
 namespace contact {
 
 enum class BroadPhase {
-  spatial_hash,  // uniform hash grid rebuilt every call: cost ~ n (default)
+  box_tree,     // bounding-volume tree of the triangles, refitted at each rebuild: cost ~ n + pairs (default)
   brute_force    // all node-triangle and edge-edge pairs: O(n^2), for tests and debugging
 };
 
@@ -44,9 +44,7 @@ struct ContactParams {
   // skipped. 0 skips only pairs that share a node (always skipped); 1 also skips pairs joined
   // by one edge, and so on.
   int exclude_rings = 0;
-  BroadPhase broad_phase = BroadPhase::spatial_hash;
-  // [-], in [0.1, 10]: hash cell edge = cell_factor * max(h* + skin, mean current edge length).
-  double cell_factor = 1.0;
+  BroadPhase broad_phase = BroadPhase::box_tree;
   // s [m], >= 0: Verlet skin of the candidate list (contact/README.md §5). 0 (default): the
   // broad phase is rebuilt every add_forces() call. > 0: candidate pairs are collected with the
   // boxes inflated by h* + s and reused (only the narrow phase runs) until some node has moved

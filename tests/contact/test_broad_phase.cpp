@@ -1,7 +1,7 @@
-// The spatial-hash broad phase against the brute-force O(n^2) loops on a crumpled sheet of a few
-// hundred triangles (same candidates, same active pairs, several cell sizes; also with a skin
-// and in a sparse configuration that falls back to the spatial hash), and no heap allocation
-// in the steady state (with and without the Verlet list).
+// The tree broad phase against the brute-force O(n^2) loops on a crumpled sheet of a few hundred
+// triangles: the same candidates in the same order, hence the same forces to the last bit (with
+// and without a skin, with ring exclusions, for far-apart parts and for loose nodes that belong
+// to no triangle), and no heap allocation in the steady state (with and without the Verlet list).
 #include "contact/contact_model.hpp"
 #include "contact_test_support.hpp"
 
@@ -53,66 +53,56 @@ using contact_test::sorted_pairs;
 
 BOOST_AUTO_TEST_SUITE(contact_broad_phase)
 
-BOOST_AUTO_TEST_CASE(hash_finds_the_same_pairs_as_brute_force) {
+namespace {
+// Same stored terms in the same order, so every force and figure equal to the last bit.
+void expect_identical(ContactModel& tree, ContactModel& brute, const std::vector<double>& x) {
+  std::vector<double> ft(x.size(), 0.0), fb(x.size(), 0.0);
+  tree.add_forces(x.data(), nullptr, ft.data());
+  brute.add_forces(x.data(), nullptr, fb.data());
+  BOOST_TEST(brute.stats().active_pairs() > 50);
+  BOOST_TEST(tree.stats().stored_point_triangle_candidates == brute.stats().stored_point_triangle_candidates);
+  BOOST_TEST(tree.stats().stored_edge_edge_candidates == brute.stats().stored_edge_edge_candidates);
+  BOOST_TEST(tree.stats().box_point_triangle_candidates == brute.stats().box_point_triangle_candidates);
+  BOOST_TEST(tree.stats().box_edge_edge_candidates == brute.stats().box_edge_edge_candidates);
+  BOOST_TEST(tree.stats().point_edge_candidates == brute.stats().point_edge_candidates);
+  BOOST_TEST(tree.stats().point_point_candidates == brute.stats().point_point_candidates);
+  BOOST_TEST((sorted_pairs(tree) == sorted_pairs(brute)));
+  BOOST_TEST(tree.stats().penalty_energy == brute.stats().penalty_energy);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < fb.size(); ++i) differ += ft[i] != fb[i];
+  BOOST_TEST(differ == 0u);
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(tree_finds_the_pairs_of_brute_force_in_its_order) {
   const int n = 12;  // 288 triangles
   const double l = 1.0 / n;
   const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
   for (unsigned seed : {1u, 2u, 3u}) {
     const std::vector<double> x = contact_test::crumpled_positions(sheet, l, 0.4 * l, seed);
-    for (int rings : {0, 2}) {
-      ContactParams p;
-      p.thickness = 0.4 * l;
-      p.stiffness = 1e3;
-      p.damping_ratio = 0;
-      p.exclude_rings = rings;
-      p.broad_phase = contact::BroadPhase::brute_force;
-      ContactModel brute(sheet, p);
-      std::vector<double> fb(x.size(), 0.0);
-      brute.add_forces(x.data(), nullptr, fb.data());
-      const auto ref = sorted_pairs(brute);
-      for (double cell : {0.25, 1.0, 3.0}) {
-        p.broad_phase = contact::BroadPhase::spatial_hash;
-        p.cell_factor = cell;
-        BOOST_TEST_CONTEXT("seed " << seed << " rings " << rings << " cell_factor " << cell << ", skin 0.3 h*") {
-          // with a skin: the stored list equals brute force with the same skin
-          ContactParams ps = p, pb = p;
-          ps.skin = pb.skin = 0.3 * p.thickness;
-          pb.broad_phase = contact::BroadPhase::brute_force;
-          ContactModel hs(sheet, ps), bs(sheet, pb);
-          std::vector<double> f1(x.size(), 0.0), f2(x.size(), 0.0);
-          hs.add_forces(x.data(), nullptr, f1.data());
-          bs.add_forces(x.data(), nullptr, f2.data());
-          BOOST_TEST(!hs.stats().used_hash_fallback);
-          BOOST_TEST(hs.stats().stored_point_triangle_candidates == bs.stats().stored_point_triangle_candidates);
-          BOOST_TEST(hs.stats().stored_edge_edge_candidates == bs.stats().stored_edge_edge_candidates);
-          BOOST_TEST(hs.stats().stored_edge_edge_candidates > brute.stats().edge_edge_candidates);
-          BOOST_TEST(hs.stats().stored_point_triangle_candidates > brute.stats().point_triangle_candidates);
-          BOOST_TEST(hs.stats().point_edge_candidates == bs.stats().point_edge_candidates);
-          BOOST_TEST(hs.stats().point_point_candidates == bs.stats().point_point_candidates);
-          BOOST_TEST((sorted_pairs(hs) == ref));
-        }
-        ContactModel hash(sheet, p);
-        std::vector<double> fh(x.size(), 0.0);
-        hash.add_forces(x.data(), nullptr, fh.data());
-        BOOST_TEST_CONTEXT("seed " << seed << " rings " << rings << " cell_factor " << cell) {
-          BOOST_TEST(brute.stats().point_triangle_pairs > 50);
+    for (int rings : {0, 2})
+      for (double skin : {0.0, 0.3}) {
+        ContactParams p;
+        p.thickness = 0.4 * l;
+        p.stiffness = 1e3;
+        p.damping_ratio = 0;
+        p.exclude_rings = rings;
+        p.skin = skin * p.thickness;
+        ContactParams pb = p;
+        pb.broad_phase = contact::BroadPhase::brute_force;
+        ContactModel tree(sheet, p), brute(sheet, pb);
+        BOOST_TEST_CONTEXT("seed " << seed << " rings " << rings << " skin " << skin << " h*") {
+          expect_identical(tree, brute, x);
           BOOST_TEST(brute.stats().edge_edge_pairs > 50);
-          BOOST_TEST(hash.stats().point_triangle_candidates == brute.stats().point_triangle_candidates);
-          BOOST_TEST(hash.stats().edge_edge_candidates == brute.stats().edge_edge_candidates);
-          BOOST_TEST((sorted_pairs(hash) == ref));
-          double dmax = 0;
-          for (std::size_t i = 0; i < fb.size(); ++i) dmax = std::max(dmax, std::abs(fb[i] - fh[i]));
-          BOOST_TEST(dmax <= 1e-12 * brute.stats().max_normal_force);
         }
-        if (seed == 1 && cell == 1.0)
+        if (seed == 1 && skin == 0)
           std::printf("[contact] crumpled sheet (%d triangles, rings %d): %d pt + %d ee active, candidates "
                       "%zu pt + %zu ee (brute-force box tests %zu + %zu)\n",
-                      sheet.num_triangles(), rings, hash.stats().point_triangle_pairs, hash.stats().edge_edge_pairs,
-                      hash.stats().point_triangle_candidates, hash.stats().edge_edge_candidates,
+                      sheet.num_triangles(), rings, tree.stats().point_triangle_pairs, tree.stats().edge_edge_pairs,
+                      tree.stats().point_triangle_candidates, tree.stats().edge_edge_candidates,
                       static_cast<std::size_t>(sheet.num_nodes()) * sheet.num_triangles(),
-                      hash.edges().size() * (hash.edges().size() - 1) / 2);
+                      tree.edges().size() * (tree.edges().size() - 1) / 2);
       }
-    }
   }
 }
 
@@ -158,39 +148,36 @@ BOOST_AUTO_TEST_CASE(no_allocation_in_the_steady_state) {
   BOOST_TEST(g_allocations.load() == 0);
 }
 
-// A sparse configuration (two crumpled sheets 1000 units apart): the dense grid would need too
-// many cells, the broad phase falls back to the spatial hash and still equals brute force.
-BOOST_AUTO_TEST_CASE(sparse_configuration_uses_the_hash_and_matches_brute_force) {
+// Two crumpled sheets 1000 units apart along x (a tree node holds both only at the root), and 30
+// loose nodes (in no triangle, as cable nodes are) scattered through the first sheet: the tree
+// finds the pairs of brute force, in its order, and the loose nodes touch the sheet.
+BOOST_AUTO_TEST_CASE(far_apart_parts_and_loose_nodes_match_brute_force) {
   const int n = 10;
   const double l = 1.0 / n;
   const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
-  const Mesh two = contact_test::merge(sheet, sheet);
+  Mesh two = contact_test::merge(sheet, sheet);
   std::vector<double> x = contact_test::crumpled_positions(sheet, l, 0.4 * l, 1);
   const std::vector<double> y = contact_test::crumpled_positions(sheet, l, 0.4 * l, 2);
   for (std::size_t i = 0; i < y.size(); ++i) x.push_back(y[i] + (i % 3 == 0 ? 1000.0 : 0.0));
+  for (int k = 0; k < 30; ++k) {  // loose nodes near the first sheet's nodes, lifted by 0.1 h*
+    const int a = (37 * k) % sheet.num_nodes();
+    two.positions.push_back(two.positions[a]);
+    x.push_back(x[3 * a]), x.push_back(x[3 * a + 1]), x.push_back(x[3 * a + 2] + 0.04 * l);
+  }
   ContactParams p;
   p.thickness = 0.4 * l;
   p.damping_ratio = 0;
   for (double skin : {0.0, 0.2 * l}) {
     p.skin = skin;
-    p.broad_phase = contact::BroadPhase::brute_force;
-    ContactModel brute(two, p);
-    std::vector<double> fb(x.size(), 0.0), fh(x.size(), 0.0);
-    brute.add_forces(x.data(), nullptr, fb.data());
-    p.broad_phase = contact::BroadPhase::spatial_hash;
-    ContactModel hash(two, p);
-    hash.add_forces(x.data(), nullptr, fh.data());
+    ContactParams pb = p;
+    pb.broad_phase = contact::BroadPhase::brute_force;
+    ContactModel tree(two, p), brute(two, pb);
     BOOST_TEST_CONTEXT("skin " << skin) {
-      BOOST_TEST(hash.stats().used_hash_fallback);
-      BOOST_TEST(!brute.stats().used_hash_fallback);
-      BOOST_TEST(brute.stats().active_pairs() > 50);
-      BOOST_TEST(hash.stats().stored_point_triangle_candidates == brute.stats().stored_point_triangle_candidates);
-      BOOST_TEST(hash.stats().stored_edge_edge_candidates == brute.stats().stored_edge_edge_candidates);
-      BOOST_TEST(hash.stats().point_triangle_candidates == brute.stats().point_triangle_candidates);
-      BOOST_TEST((sorted_pairs(hash) == sorted_pairs(brute)));
-      double dmax = 0;
-      for (std::size_t i = 0; i < fb.size(); ++i) dmax = std::max(dmax, std::abs(fb[i] - fh[i]));
-      BOOST_TEST(dmax <= 1e-12 * brute.stats().max_normal_force);
+      expect_identical(tree, brute, x);
+      int loose = 0;
+      for (const auto& a : tree.active_pairs())
+        loose += a.kind == contact::PairKind::point_triangle && a.first >= 2 * sheet.num_nodes();
+      BOOST_TEST(loose >= 30);
     }
   }
 }

@@ -39,7 +39,7 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
   const double l = 1.0 / n, h = 0.4 * l;
   const Mesh sheet = geometry::make_structured_rectangle(1, 1, n, n);
   for (int rings : {0, 2}) {
-    for (auto bp : {contact::BroadPhase::spatial_hash, contact::BroadPhase::brute_force})
+    for (auto bp : {contact::BroadPhase::box_tree, contact::BroadPhase::brute_force})
     for (bool adaptive : {false, true}) {
       std::vector<double> x = contact_test::crumpled_positions(sheet, l, h, 7 + rings);
       std::mt19937 gen(11);
@@ -114,7 +114,7 @@ BOOST_AUTO_TEST_CASE(skin_list_equals_rebuild_every_call_on_a_moving_sheet) {
       BOOST_TEST(rebuilt_calls >= 3);           // it does rebuild (drift 0.01 h*/call, skin/2 = 0.25 h*)
       BOOST_TEST(rebuilt_calls <= steps / 5);   // ... but rarely
       BOOST_TEST(compared_pairs > 100 * steps);
-      if (rings == 0 && bp == contact::BroadPhase::spatial_hash)
+      if (rings == 0 && bp == contact::BroadPhase::box_tree)
         std::printf("[contact] skin %s, crumpled sheet moving %d calls: %d rebuilds, %d active pairs per call, "
                     "stored candidates %zu pt + %zu ee vs %zu + %zu within h*\n",
                     adaptive ? "adaptive <= 2 h*" : "0.5 h*", steps, rebuilt_calls, compared_pairs / steps, skin.stats().stored_point_triangle_candidates,
@@ -237,42 +237,68 @@ BOOST_AUTO_TEST_CASE(rebuild_rules) {
   BOOST_TEST(contact::recommended_skin(0.2) == 0.1);
 }
 
-BOOST_AUTO_TEST_CASE(uniform_grid_reports_each_point_in_a_box_once) {
+// The tree's self-overlap query against the O(n^2) loop: every overlapping pair exactly once, for
+// random boxes, after a refit (small motion), after a rebuild forced by spreading the boxes
+// apart, with duplicate and point boxes, and for 0 and 1 boxes.
+BOOST_AUTO_TEST_CASE(box_tree_reports_each_overlapping_pair_once) {
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  const int n = 2000;
-  std::vector<double> pts(3 * n);
-  for (int i = 0; i < n; ++i) pts[3 * i] = 3 * u(gen), pts[3 * i + 1] = u(gen), pts[3 * i + 2] = 0.1 * u(gen);
-  pts[3] = pts[0], pts[4] = pts[1], pts[5] = pts[2];  // a duplicate point
-  for (double cell : {0.05, 0.3, 5.0}) {
-    contact::UniformGrid grid;
-    BOOST_TEST(grid.build(pts.data(), n, cell, 1u << 22));
-    std::vector<int> hits(n);
-    for (int b = 0; b < 200; ++b) {
-      contact::Box box;
-      for (int m = 0; m < 3; ++m) {
-        const double c = 3.5 * u(gen), w = 0.5 * (u(gen) + 1);
-        box.lo[m] = c - w, box.hi[m] = c + w;
-      }
-      if (b == 0) box.lo[0] = -10, box.hi[0] = 10, box.lo[1] = -10, box.hi[1] = 10, box.lo[2] = -1, box.hi[2] = 1;
-      if (b == 1) box.lo[0] = box.hi[0] = pts[0], box.lo[1] = box.hi[1] = pts[1], box.lo[2] = box.hi[2] = pts[2];
-      std::fill(hits.begin(), hits.end(), 0);
-      grid.query(box, [&](int i) { ++hits[i]; });
-      bool ok = true;
-      for (int i = 0; i < n; ++i) {
-        const double* p = &pts[3 * i];
-        const bool in = p[0] >= box.lo[0] && p[0] <= box.hi[0] && p[1] >= box.lo[1] && p[1] <= box.hi[1] &&
-                        p[2] >= box.lo[2] && p[2] <= box.hi[2];
-        ok = ok && hits[i] == (in ? 1 : 0);
-      }
-      BOOST_TEST_CONTEXT("cell " << cell << " box " << b) { BOOST_TEST(ok); }
-      if (b == 1) BOOST_TEST(hits[0] + hits[1] == 2);
+  const int n = 1500;
+  std::vector<contact::Box> boxes(n);
+  for (auto& b : boxes)
+    for (int m = 0; m < 3; ++m) {
+      const double c = (m == 0 ? 3.0 : m == 1 ? 1.0 : 0.1) * u(gen), w = 0.06 * (u(gen) + 1);
+      b.lo[m] = c - w, b.hi[m] = c + w;
     }
-  }
-  // too sparse for the cell budget: refused
-  contact::UniformGrid grid;
-  BOOST_TEST(!grid.build(pts.data(), n, 1e-3, 1000));
-  BOOST_TEST(grid.num_cells() == 0u);
+  boxes[1] = boxes[0];                                      // a duplicate
+  for (int m = 0; m < 3; ++m) boxes[2].hi[m] = boxes[2].lo[m];  // a point
+  contact::BoxTree tree;
+  std::vector<int> count(static_cast<std::size_t>(n) * n);
+  auto check = [&](const char* what) {
+    std::fill(count.begin(), count.end(), 0);
+    long reported = 0;
+    bool ordered = true;
+    tree.for_each_overlapping_pair([&](int i, int j) {
+      ordered = ordered && i != j;
+      ++count[static_cast<std::size_t>(std::min(i, j)) * n + std::max(i, j)];
+      ++reported;
+    });
+    long expected = 0, wrong = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const bool o = contact::overlap(boxes[i], boxes[j]);
+        expected += o;
+        wrong += count[static_cast<std::size_t>(i) * n + j] != (o ? 1 : 0);
+      }
+    BOOST_TEST_CONTEXT(what) {
+      BOOST_TEST(ordered);
+      BOOST_TEST(wrong == 0);
+      BOOST_TEST(reported == expected);
+      BOOST_TEST(expected > n);
+    }
+  };
+  tree.update(boxes.data(), boxes.size());
+  BOOST_TEST(tree.topology_builds() == 1);
+  check("built");
+  for (auto& b : boxes)
+    for (int m = 0; m < 3; ++m) {
+      const double d = 0.01 * u(gen);
+      b.lo[m] += d, b.hi[m] += d;
+    }
+  tree.update(boxes.data(), boxes.size());
+  BOOST_TEST(tree.topology_builds() == 1);  // refitted only
+  check("refitted");
+  // each box swaps places with a random other: every node of the old tree spans the whole set
+  std::shuffle(boxes.begin() + 3, boxes.end(), gen);
+  tree.update(boxes.data(), boxes.size());
+  BOOST_TEST(tree.topology_builds() == 2);  // rebuilt
+  check("rebuilt");
+  int calls = 0;
+  tree.update(boxes.data(), 1);
+  tree.for_each_overlapping_pair([&](int, int) { ++calls; });
+  tree.update(boxes.data(), 0);
+  tree.for_each_overlapping_pair([&](int, int) { ++calls; });
+  BOOST_TEST(calls == 0);
 }
 
 BOOST_AUTO_TEST_SUITE_END()
