@@ -60,7 +60,7 @@ refused run stiff "time.end" "--allow-large"
 edit "$base" tiny_dt 's["time"].update({"end": 1e6, "dt": 1e-9})'
 refused run tiny_dt "time.end" "needs 1e+15 steps"
 edit "$base" cell_factor 's["contact"] = {"thickness": 2e-4, "cell_factor": 1e-9}'
-refused run cell_factor "contact.cell_factor" "[0.1, 10]"
+refused run cell_factor "contact.cell_factor" "no longer a key"
 # a contact skin or thickness of the mesh's size: every (node, triangle) pair a candidate
 edit "$base" contact_skin 's["mesh"]["edge_length"] = 0.0015; s["contact"] = {"thickness": 2e-4, "skin": 1e3}'
 refused run contact_skin "contact.skin" "candidate pairs"
