@@ -1,5 +1,5 @@
 # The command-line program `inflate` and the scene driver it shares with verification/.
-add_library(inflate_driver STATIC scene.cpp model.cpp run_loop.cpp solver_adapters.cpp hinges.cpp fem_mpi_run.cpp gas_coupling.cpp gas_scene.cpp gas_driver.cpp mesh_builder.cpp guards.cpp json_section.cpp)
+add_library(inflate_driver STATIC scene.cpp model.cpp run_loop.cpp checkpoint.cpp solver_adapters.cpp hinges.cpp fem_mpi_run.cpp gas_coupling.cpp gas_scene.cpp gas_driver.cpp mesh_builder.cpp guards.cpp json_section.cpp)
 target_include_directories(inflate_driver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(inflate_driver PUBLIC springmass fem_reference mechanics gas contact geometry nlohmann_json::nlohmann_json)
 

@@ -25,8 +25,13 @@ class GasCoupling {
   int num_compartments() const { return static_cast<int>(gauge_.size()); }
   // gas_events (name, time) and gas_rhs_evaluations.
   void add_summary(nlohmann::json& summary) const;
+  // Checkpoint: the last volumes (dV/dt of the next step), the pressures and the integrator.
+  void save_state(archive::Writer& w) const;
+  void load_state(archive::Reader& r);
 
  private:
+  template <class A>
+  void state(A& a);
   std::unique_ptr<gas::GasModel> model_;
   std::unique_ptr<gas::Integrator> integrator_;
   std::vector<double> previous_, gauge_;

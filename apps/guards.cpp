@@ -189,14 +189,25 @@ void check_output_dir(const std::string& dir) {
 void remove_previous_run_outputs(const std::string& dir_name) {
   const fs::path dir(dir_name);
   std::error_code ec;
-  for (const char* f : {"series.pvd", "states.dxf", "history.csv", "summary.json", "scene.json", "positions.csv"})
+  for (const char* f : {"series.pvd", "states.dxf", "history.csv", "summary.json", "scene.json", "positions.csv",
+                        "checkpoint.bin", "checkpoint.bin.tmp"})
     fs::remove(dir / f, ec);
+  remove_state_files(dir_name, 0);
+}
+
+void remove_state_files(const std::string& dir_name, long first) {
+  const fs::path dir(dir_name);
+  std::error_code ec;
   // The names write_state and the distributed writer give: state_NNNN.vtu, .pvtu, .R.vtu.
-  static const std::regex state(R"(state_[0-9]{4,}(\.[0-9]+)?\.(vtu|pvtu))");
+  static const std::regex state(R"(state_([0-9]{4,})(\.[0-9]+)?\.(vtu|pvtu))");
   if (!fs::is_directory(dir / "states", ec)) return;
   std::vector<fs::path> old;
-  for (const auto& entry : fs::directory_iterator(dir / "states", ec))
-    if (entry.is_regular_file() && std::regex_match(entry.path().filename().string(), state)) old.push_back(entry.path());
+  std::smatch m;
+  for (const auto& entry : fs::directory_iterator(dir / "states", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() && std::regex_match(name, m, state) && std::stod(m[1].str()) >= static_cast<double>(first))
+      old.push_back(entry.path());
+  }
   for (const fs::path& f : old) fs::remove(f, ec);
 }
 

@@ -85,8 +85,11 @@ void check_output_dir(const std::string& dir);
 
 // A reused DIR: removes the files an earlier `inflate run` wrote there (series.pvd,
 // states/state_NNNN.vtu, .pvtu and the per-rank .vtu, states.dxf, history.csv, summary.json,
-// scene.json, positions.csv), so that no stale state sits beside the new series. Nothing else is
-// touched.
+// scene.json, positions.csv, checkpoint.bin), so that no stale state sits beside the new series.
+// Nothing else is touched.
 void remove_previous_run_outputs(const std::string& dir);
+// The state files of DIR/states numbered `first` or later (a resumed run: the states written
+// after its checkpoint are written again).
+void remove_state_files(const std::string& dir, long first);
 
 }  // namespace inflate_app

@@ -23,6 +23,15 @@ struct HingeSet {
   // moment of the last add_forces [N m]).
   void write_header(std::ostream& out) const;
   void write_columns(std::ostream& out, const double* x) const;
+  // Checkpoint: each drive's axis and last angle and moment.
+  template <class A>
+  void state(A& a) {
+    a.section("hinges");
+    std::uint64_t n = drives.size();
+    a.io(n);
+    if (n != drives.size()) a.fail(std::to_string(n) + " hinges where the scene has " + std::to_string(drives.size()));
+    for (auto& d : drives) d.state(a);
+  }
 };
 
 // Built on the model's tube, oriented at positions x0 (#nodes*3 [m]); node_masses (#nodes [kg], with

@@ -1,6 +1,8 @@
 // inflate: the command-line program (README "The program").
-// Exit codes: 0 success, 1 a run that failed (diverged, criterion missed), 2 bad input.
+// Exit codes: 0 success, 1 a run that failed (diverged, criterion missed), 2 bad input, 3 a run
+// stopped by SIGINT/SIGTERM after writing its checkpoint (`inflate run --resume DIR` continues it).
 
+#include "apps/checkpoint.hpp"
 #include "apps/gas_driver.hpp"
 #include "apps/guards.hpp"
 #include "apps/mesh_builder.hpp"
@@ -13,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,6 +23,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 namespace {
 
@@ -40,6 +44,21 @@ void restart_with_passive_wait(char** argv) {
   execv("/proc/self/exe", argv);  // returns only if it failed
 }
 
+// SIGINT and SIGTERM during `inflate run`: the run loop sees the number at the end of the step,
+// writes its checkpoint and stops (exit 3). SA_RESETHAND: a second signal ends the program at
+// once, as without the handler (a user who presses Ctrl-C twice means it).
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void request_stop(int sig) { stop_signal = sig; }
+
+void catch_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = request_stop;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,9 +73,14 @@ int main(int argc, char** argv) {
   inflate_app::WorkLimits limits;
   const char* allow_large_help = "run a scene above the memory or step limits (estimates are printed when it is refused)";
   auto* run = app.add_subcommand("run", "run a scene (a deployment) and write series.pvd, history.csv, summary.json");
-  run->add_option("scene", scene_path, "scene file (JSON)")->required();
-  run->add_option("-o,--output", out_dir, "output directory")->required();
-  run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
+  run->add_option("scene", scene_path, "scene file (JSON); with --resume, by default DIR/scene.json");
+  auto* out_opt = run->add_option("-o,--output", out_dir, "output directory");
+  auto* solver_opt = run->add_option("--solver", solver, "springmass | fem")->check(CLI::IsMember({"springmass", "fem"}));
+  std::string resume_dir;
+  long stop_after_step = -1;
+  run->add_option("--resume", resume_dir, "continue the run in DIR from its checkpoint (DIR/checkpoint.bin)");
+  // For the tests: the run stops after this step as if SIGTERM had come (checkpoint, exit 3).
+  run->add_option("--stop-after-step", stop_after_step, "")->group("")->check(CLI::NonNegativeNumber);
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_flag("--allow-large", limits.allow_large, allow_large_help);
 
@@ -108,14 +132,37 @@ int main(int argc, char** argv) {
   mechanics::set_parallel_min(parallel_min);
   try {
     if (*run) {
-      // Everything is validated (model, solver, time step) before DIR exists.
+      // Everything is validated (model, solver, time step; a checkpoint to resume) before DIR
+      // exists or, resuming, before any file of it changes.
+      std::optional<inflate_app::Checkpoint> checkpoint;
+      if (!resume_dir.empty()) {
+        if (out_opt->count() > 0) throw inflate_app::SceneError("-o", "", "not with --resume (the run continues in its DIR)");
+        checkpoint = inflate_app::read_checkpoint(resume_dir);
+        if (scene_path.empty()) scene_path = (std::filesystem::path(resume_dir) / "scene.json").string();
+        if (solver_opt->count() == 0) solver = checkpoint->header.solver;
+        out_dir = resume_dir;
+      } else if (scene_path.empty()) {
+        throw inflate_app::SceneError("scene", "", "required (or --resume DIR)");
+      } else if (out_opt->count() == 0) {
+        throw inflate_app::SceneError("-o", "", "required: the output directory");
+      }
       const inflate_app::Model model = inflate_app::assemble_model(inflate_app::load_scene(scene_path), limits);
       const auto adapter = inflate_app::make_adapter(model, solver);
+      if (checkpoint) inflate_app::check_checkpoint(*checkpoint, model, solver, adapter->supports_resume());
       inflate_app::check_output_dir(out_dir);
       inflate_app::RunOptions opt;
       opt.quiet = quiet;
       opt.annotate = [quiet](nlohmann::json& summary, const inflate_app::Model& m) { verification::annotate_hencky(summary, m, quiet); };
+      opt.checkpoints = true;
+      opt.stop_signal = &stop_signal;
+      opt.stop_after_step = stop_after_step;
+      opt.resume = checkpoint ? &*checkpoint : nullptr;
+      catch_stop_signals();
       const auto result = inflate_app::run(model, *adapter, out_dir, opt);
+      if (result.status == "interrupted") {
+        std::cerr << "inflate run: " << result.summary.value("message", std::string("interrupted")) << "\n";
+        return 3;
+      }
       if (!result.complete) {
         std::cerr << "inflate run" << (solver == "fem" ? " --solver fem" : "") << ": "
                   << result.summary.value("message", std::string("run failed")) << "; outputs so far kept in " << out_dir

@@ -1,5 +1,6 @@
 #include "apps/run_loop.hpp"
 
+#include "apps/checkpoint.hpp"
 #include "apps/gas_coupling.hpp"
 #include "apps/guards.hpp"
 #include "apps/hinges.hpp"
@@ -24,16 +25,16 @@ namespace inflate_app {
 
 namespace fs = std::filesystem;
 
-void write_json_atomically(const std::string& path_name, const nlohmann::json& j) {
-  const fs::path path(path_name);
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << std::setw(2) << j << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+void write_json_atomically(const std::string& path, const nlohmann::json& j) {
+  std::ostringstream out;
+  out << std::setw(2) << j << "\n";
+  geometry::write_file_atomically(path, out.str(), "write_json_atomically");
 }
+
+void SolverAdapter::save_state(archive::Writer&) const {
+  throw std::logic_error("the " + name() + " solver has no checkpoint");
+}
+void SolverAdapter::load_state(archive::Reader&) { throw std::logic_error("the " + name() + " solver has no checkpoint"); }
 
 std::string SolverAdapter::write_state(const std::string& dir, int index, const mechanics::StepView& view) {
   char name[64];
@@ -120,7 +121,22 @@ struct KeptState {
     view.x = x.data(), view.v_prev_half = v_prev.data(), view.v_next_half = v_next.data();
     valid = true, written = already_written;
   }
+  template <class A>
+  void state(A& a, std::size_t ndof) {
+    a.section("kept_state");
+    a.io(valid).io(written);
+    const long long n = valid ? static_cast<long long>(ndof) : -1;
+    a.key("x").io(x, n).key("v_prev").io(v_prev, n).key("v_next").io(v_next, n);
+    a.key("view").io(view.time).io(view.step).io(view.dt);
+    view.x = x.data(), view.v_prev_half = v_prev.data(), view.v_next_half = v_next.data();
+  }
 };
+
+std::string signal_name(int sig) {
+  if (sig == SIGINT) return "SIGINT";
+  if (sig == SIGTERM) return "SIGTERM";
+  return "signal " + std::to_string(sig);
+}
 
 class RunLoop {
  public:
@@ -130,13 +146,16 @@ class RunLoop {
   // The table of contents of a run.
   RunResult run() {
     set_up_forces();
-    set_up_outputs();
-    for (long s = 0; s <= n_steps_; ++s) {
+    const long first = options_.resume ? resume(*options_.resume) : 0;
+    if (!options_.resume) set_up_outputs();
+    last_checkpoint_ = clock::now();
+    for (long s = first; s <= n_steps_; ++s) {
       if (!apply_loads(s)) break;
       step(s);
       if (status_ != "finished" || stages_over_) break;
       after_step();
       report_progress(s);
+      if (options_.checkpoints && s < n_steps_ && checkpoint(s)) break;
     }
     return finish();
   }
@@ -241,6 +260,18 @@ class RunLoop {
     write_json_atomically((fs::path(dir_) / "summary.json").string(), summary_);
     pvd_ = std::make_unique<geometry::PvdSeries>((fs::path(dir_) / "series.pvd").string());
     hist_.open(fs::path(dir_) / "history.csv");
+    write_history_header();
+    announce();
+  }
+
+  void announce() const {
+    if (!options_.quiet)
+      std::cerr << progress_label(solver_.name()) << " " << sc_.name << ": " << model_.mesh.num_nodes() << " nodes, "
+                << model_.mesh.num_triangles() << " triangles, dt = " << solver_.dt() << " s (stable bound "
+                << solver_.stable_bound() << " s), up to " << n_steps_ + 1 << " steps to t = " << sc_.time.end << " s\n";
+  }
+
+  void write_history_header() {
     hist_ << "time,step,kinetic_energy,strain_energy,external_work,damping_dissipation,energy_balance_error,"
              "gauge_pressure,volume,residual,max_displacement";
     if (per_load_columns())
@@ -254,10 +285,164 @@ class RunLoop {
     if (tip_) hist_ << ",tip_x,tip_y,tip_z,tip_speed,tip_acceleration";
     for (const auto& p : probes_) hist_ << ",u_" << p.first << "_x,u_" << p.first << "_y,u_" << p.first << "_z";
     hist_ << "\n" << std::setprecision(10);
+  }
+
+  // ---- checkpoint and resume (apps/checkpoint.hpp) ----
+
+  // After step s: a checkpoint if a stop is requested (then the run stops: returns true) or the
+  // wall-time interval has passed since the last one. The clock decides only when; what is
+  // written, and so the results, do not depend on it.
+  bool checkpoint(long s) {
+    int stop = options_.stop_signal ? static_cast<int>(*options_.stop_signal) : 0;
+    if (stop == 0 && s == options_.stop_after_step) stop = -1;
+    const double interval = sc_.output.checkpoint_interval_s;
+    const auto now = clock::now();
+    if (stop == 0 && !(interval > 0 && std::chrono::duration<double>(now - last_checkpoint_).count() >= interval)) return false;
+    const std::size_t bytes = write_checkpoint_now(s + 1);
+    last_checkpoint_ = clock::now();
+    const double took = std::chrono::duration<double>(last_checkpoint_ - now).count();
+    checkpoint_seconds_ += took;
     if (!options_.quiet)
-      std::cerr << progress_label(solver_.name()) << " " << sc_.name << ": " << model_.mesh.num_nodes() << " nodes, "
-                << model_.mesh.num_triangles() << " triangles, dt = " << solver_.dt() << " s (stable bound "
-                << solver_.stable_bound() << " s), up to " << n_steps_ + 1 << " steps to t = " << sc_.time.end << " s\n";
+      std::cerr << progress_label(solver_.name()) << " checkpoint after step " << s << " (t = " << solver_.time()
+                << " s): " << bytes << " bytes in " << std::fixed << std::setprecision(3) << took << " s"
+                << std::defaultfloat << std::setprecision(6) << "\n";
+    if (stop == 0) return false;
+    status_ = "interrupted";
+    std::ostringstream m;
+    m << (stop > 0 ? "stopped by " + signal_name(stop) : "stopped after step " + std::to_string(s) + " (--stop-after-step)")
+      << " at t = " << solver_.time() << " s; checkpoint " << checkpoint_file(dir_) << ": `inflate run --resume "
+      << dir_ << "` continues the run";
+    message_ = m.str();
+    return true;
+  }
+
+  std::size_t write_checkpoint_now(long next) {
+    hist_.flush();
+    archive::Writer w;
+    Saved saved{next, static_cast<std::uint64_t>(hist_.tellp()), pvd_->entries()};
+    state(w, saved);
+    CheckpointHeader h;
+    h.scene_hash = checkpoint_scene_hash(sc_);
+    h.model_hash = checkpoint_model_hash(model_);
+    h.solver = solver_.name();
+    h.step = next;
+    h.wall_time_s = wall_before_ + std::chrono::duration<double>(clock::now() - wall0_).count();
+    return write_checkpoint(dir_, h, w.bytes());
+  }
+
+  // What a checkpoint holds beside the loop's members: the next step and the outputs so far.
+  struct Saved {
+    long next = 0;
+    std::uint64_t history_bytes = 0;                 // history.csv's length
+    std::vector<std::pair<double, std::string>> pvd;  // series.pvd's entries
+  };
+
+  // Everything the next steps and the outputs depend on, listed once (archive/binary.hpp): a
+  // Writer saves it, a Reader loads it into a loop set up as for a fresh start (set_up_forces),
+  // every count checked against this model.
+  template <class A>
+  void state(A& a, Saved& saved) {
+    a.section("run_loop");
+    long n_steps = n_steps_, output_every = output_every_, history_every = history_every_;
+    a.key("steps").io(saved.next).io(n_steps).io(output_every).io(history_every);
+    if (n_steps != n_steps_ || output_every != output_every_ || history_every != history_every_ || saved.next < 1 ||
+        saved.next > n_steps_)
+      a.fail("step counts of another run (step " + std::to_string(saved.next) + " of " + std::to_string(n_steps) + ")");
+    std::string summary = A::reading ? std::string() : summary_.dump();
+    a.key("summary").io(summary);
+    if (A::reading) {
+      summary_ = nlohmann::json::parse(summary, nullptr, false);
+      if (summary_.is_discarded()) a.fail("not JSON");
+    }
+    a.key("scalars").io(states_).io(status_).io(message_).io(residual_).io(max_penetration_).io(contact_seconds_);
+    a.io(contact_stored_max_).io(cable_max_tension_).io(last_observed_time_).io(filter_totals_);
+    a.section("stages");
+    a.io(stage_).io(stage_steps_).io(ramp_steps_).io(hold_steps_).io(window_steps_).io(stage_start_time_);
+    a.io(stage_restarts0_).io(stages_over_).io(stage_forces_changed_);
+    if (stage_ > model_.stages.size()) a.fail("stage " + std::to_string(stage_) + " of " + std::to_string(model_.stages.size()));
+    for (geometry::Vec3* v : {&watched_reference_, &watched_start_, &watched_previous_}) a.io_doubles(v->data(), 3);
+    a.section("loads");
+    const long long ndof = 3LL * model_.mesh.num_nodes(), staged = model_.stages.empty() ? 0 : ndof;
+    const long long loads = static_cast<long long>(model_.loads.size());
+    a.key("nodal_from").io(nodal_from_, staged).key("nodal_to").io(nodal_to_, staged).key("dead_load").io(dead_load_, staged);
+    a.key("body_base").io(body_base_);
+    if (!body_base_.empty() && static_cast<long long>(body_base_.size()) != ndof) a.fail("a body force of another mesh");
+    a.key("gauges").io(gauges_, loads).key("volumes").io(volumes_, loads);
+    a.key("body_active").io(body_active_);
+    if (body_active_.size() > model_.body_forces.size()) a.fail("more body forces than the scene has");
+    kept_.state(a, static_cast<std::size_t>(ndof));
+    a.section("outputs");
+    a.key("history_bytes").io(saved.history_bytes);
+    std::uint64_t n_pvd = saved.pvd.size();
+    a.key("pvd").io(n_pvd);
+    if (sc_.output.vtu && n_pvd != static_cast<std::uint64_t>(states_))
+      a.fail(std::to_string(n_pvd) + " entries for " + std::to_string(states_) + " states");
+    saved.pvd.resize(n_pvd);
+    for (auto& [t, file] : saved.pvd) a.io(t).io(file);
+    std::uint64_t n_dxf = dxf_layers_.size();
+    a.key("dxf_layers").io(n_dxf);
+    if (n_dxf > static_cast<std::uint64_t>(states_)) a.fail(std::to_string(n_dxf) + " layers for " + std::to_string(states_) + " states");
+    dxf_layers_.resize(n_dxf);
+    for (auto& [name, points] : dxf_layers_) {
+      std::uint64_t n = model_.mesh.num_nodes();
+      a.io(name).io(n);
+      if (n != static_cast<std::uint64_t>(model_.mesh.num_nodes())) a.fail("a layer of another mesh");
+      points.resize(n);
+      for (geometry::Vec3& p : points) a.io_doubles(p.data(), 3);
+    }
+    a.section("solver");
+    if constexpr (A::reading) solver_.load_state(a);
+    else solver_.save_state(a);
+    if (gas_) {
+      if constexpr (A::reading) gas_->load_state(a);
+      else gas_->save_state(a);
+    }
+    hinges_.state(a);
+    if (contact_) {
+      if constexpr (A::reading) contact_->load_state(a);
+      else contact_->save_state(a);
+    }
+    if (kinetic_) kinetic_->state(a);
+    if (steady_) steady_->state(a);
+    a.section("end");
+  }
+
+  // Resumes: the state from the checkpoint, then the outputs as they were when it was written
+  // (history.csv cut back to its rows then, the states written after it removed, the series
+  // rewritten), appended to from here. Everything is checked before any file changes.
+  long resume(const Checkpoint& c) {
+    archive::Reader r(c.payload.data(), c.payload.size());
+    Saved out;
+    try {
+      state(r, out);
+      if (!r.at_end()) r.fail(std::to_string(r.left()) + " bytes after the end");
+    } catch (const archive::Error& e) {
+      throw SceneError(c.file, e.key(), e.problem());
+    }
+    const long next = out.next;
+    const fs::path dir(dir_), history = dir / "history.csv";
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(history, ec);
+    if (ec || size < out.history_bytes)
+      throw SceneError(history.string(), "", ec ? "missing: the run's outputs are not beside its checkpoint"
+                                                : "shorter (" + std::to_string(size) + " bytes) than at the checkpoint (" +
+                                                      std::to_string(out.history_bytes) + " bytes)");
+    for (const auto& e : out.pvd)
+      if (!fs::is_regular_file(dir / e.second, ec))
+        throw SceneError((dir / e.second).string(), "", "missing: a state written before the checkpoint");
+    wall_before_ = c.header.wall_time_s;
+    fs::resize_file(history, out.history_bytes);
+    remove_state_files(dir_, states_);
+    pvd_ = std::make_unique<geometry::PvdSeries>((dir / "series.pvd").string());
+    pvd_->set_entries(std::move(out.pvd));
+    if (sc_.output.vtu) pvd_->write();
+    hist_.open(history, std::ios::app);
+    hist_ << std::setprecision(10);
+    announce();
+    if (!options_.quiet)
+      std::cerr << progress_label(solver_.name()) << " resuming " << dir_ << " at step " << next << " (t = " << solver_.time()
+                << " s)\n";
+    return next;
   }
 
   // Per-load history columns: every gas compartment, or each of several prescribed loads.
@@ -571,10 +756,11 @@ class RunLoop {
   }
 
   RunResult finish() {
-    const double wall = std::chrono::duration<double>(clock::now() - wall0_).count();
+    // A resumed run's wall time includes its earlier parts.
+    const double wall = wall_before_ + std::chrono::duration<double>(clock::now() - wall0_).count();
     const mechanics::EnergyBook& eb = solver_.energy();
     RunResult result;
-    result.complete = status_ != "diverged" && status_ != "stopped";
+    result.complete = status_ != "diverged" && status_ != "stopped" && status_ != "interrupted";
     result.status = status_;
     if (final_positions_.empty()) {
       const double* x = solver_.positions();
@@ -588,6 +774,7 @@ class RunLoop {
     s["steps"] = solver_.steps_taken();
     s["time_reached"] = last_observed_time_;  // time of the last observed state
     s["wall_time_s"] = wall;
+    if (options_.checkpoints) s["checkpoint_wall_time_s"] = checkpoint_seconds_;  // this part's writes
     s["states_written"] = states_;
     s["kinetic_energy"] = eb.kinetic;
     s["strain_energy"] = eb.strain;
@@ -666,6 +853,11 @@ class RunLoop {
         s["annotation_error"] = e.what();
       }
     if (root_) write_json_atomically((fs::path(dir_) / "summary.json").string(), s);
+    // Only an interrupted run is continued; any other end leaves no checkpoint to resume.
+    if (options_.checkpoints && root_ && status_ != "interrupted") {
+      std::error_code ec;
+      fs::remove(checkpoint_file(dir_), ec);
+    }
     result.summary = s;
     result.final_positions = final_positions_;
     if (!options_.quiet && root_)
@@ -739,6 +931,9 @@ class RunLoop {
   std::vector<double> final_positions_;
   KeptState kept_;
   const clock::time_point wall0_ = clock::now();
+  double wall_before_ = 0;               // [s] of the earlier parts of a resumed run
+  clock::time_point last_checkpoint_ = wall0_;
+  double checkpoint_seconds_ = 0;        // [s] writing checkpoints
   clock::time_point last_progress_ = wall0_;
 };
 

@@ -8,13 +8,16 @@
 // the deal.II habit: ParaView's Warp By Vector shows the deformed state), DIR/history.csv,
 // DIR/summary.json, optionally DIR/states.dxf (deformed positions, one layer per state).
 
+#include "apps/checkpoint.hpp"
 #include "apps/model.hpp"
+#include "archive/binary.hpp"
 #include "contact/contact_model.hpp"
 #include "geometry/vtu_writer.hpp"
 #include "mechanics/central_difference.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <functional>
 #include <memory>
 #include <string>
@@ -68,6 +71,11 @@ class SolverAdapter {
   // False if write_state writes the solver's current state whatever the view (the distributed
   // adapter): then an earlier, kept state cannot be written.
   virtual bool writes_given_state() const { return true; }
+  // Checkpoint (apps/checkpoint.hpp): the solver's whole state between two steps. A solver
+  // without it cannot resume (the distributed FE solver: `--resume` is refused with exit 2).
+  virtual bool supports_resume() const { return false; }
+  virtual void save_state(archive::Writer& w) const;
+  virtual void load_state(archive::Reader& r);
   virtual void add_summary(nlohmann::json& summary) const {}        // at the start of the run
   virtual void add_final_summary(nlohmann::json& summary) const {}  // at the end
   // The .vtu of one state from full arrays: reference points, point data displacement, velocity,
@@ -110,11 +118,24 @@ struct RunOptions {
   // Called at the end of every stage of a staged run (Model::stages), e.g. to measure a
   // quasi-static state.
   std::function<void(const StageEnd&)> on_stage_end;
+  // Checkpoints (apps/checkpoint.hpp), which `inflate run` turns on (in-process runs such as the
+  // verification cases leave them off): DIR/checkpoint.bin between two steps every
+  // output.checkpoint_interval_s of wall time and when a stop is requested, removed when the run
+  // ends otherwise than interrupted.
+  bool checkpoints = false;
+  // Set to a signal's number by the program's SIGINT/SIGTERM handler: at the end of the step the
+  // run writes a checkpoint and stops (status "interrupted", complete: false, the reason).
+  const volatile std::sig_atomic_t* stop_signal = nullptr;
+  long stop_after_step = -1;  // tests: as if a stop were requested during this step
+  // Continue from this checkpoint (read_checkpoint + check_checkpoint) instead of starting.
+  const Checkpoint* resume = nullptr;
 };
 
 struct RunResult {
   bool complete = false;
-  std::string status;  // "finished", "steady", "diverged", "stopped" (by RunOptions::on_step)
+  // "finished", "steady", "diverged", "stopped" (by RunOptions::on_step), "interrupted" (a stop
+  // request: a checkpoint was written)
+  std::string status;
   nlohmann::json summary;
   std::vector<double> final_positions;  // #nodes*3 [m]: the last observed state (t = time_reached)
 };
@@ -124,7 +145,8 @@ struct RunResult {
 // run or a time step above its bound, before anything is written.
 std::unique_ptr<SolverAdapter> make_adapter(const Model& model, const std::string& solver);
 
-// Runs the model with the solver into dir. Throws only for bad input found before dir exists.
+// Runs the model with the solver into dir. Throws only for bad input found before dir exists
+// (resuming: a checkpoint or outputs that do not fit, before any file of dir is changed).
 RunResult run(const Model& model, SolverAdapter& solver, const std::string& dir, const RunOptions& options = {});
 
 // make_adapter + run: the model with the named solver ("springmass" | "fem") into dir.

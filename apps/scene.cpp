@@ -507,6 +507,8 @@ OutputSpec parse_output_section(Section& m, double end_time) {
   require_non_negative(m, "history_interval", o.history_interval);
   o.vtu = m.boolean("vtu", true);
   o.dxf = m.boolean("dxf", false);
+  o.checkpoint_interval_s = m.number("checkpoint_interval_s", 600);
+  require_finite_non_negative(m, "checkpoint_interval_s", o.checkpoint_interval_s);
   m.finish();
   if (o.interval == 0) o.interval = end_time / 10;
   if (o.history_interval == 0) o.history_interval = o.interval / 10;

@@ -91,6 +91,9 @@ struct OutputSpec {
   double history_interval = 0;  // history.csv rows every [s]; 0 = interval/10
   bool vtu = true;
   bool dxf = false;             // also DIR/states.dxf, one layer per written state
+  // DIR/checkpoint.bin every this many seconds of wall time (0 = only when stopped by a signal);
+  // apps/checkpoint.hpp. Wall time decides when, never what: the results are the same bytes.
+  double checkpoint_interval_s = 600;
 };
 
 // A fold line of a tube watched (fold angle in history.csv) and optionally driven by the hinge

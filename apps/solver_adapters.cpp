@@ -78,6 +78,9 @@ class SpringmassAdapter final : public SolverAdapter {
   double time() const override { return sim_.time(); }
   long steps_taken() const override { return sim_.steps_taken(); }
   const double* positions() override { return sim_.positions().data(); }
+  bool supports_resume() const override { return true; }
+  void save_state(archive::Writer& w) const override { sim_.save_state(w); }
+  void load_state(archive::Reader& r) override { sim_.load_state(r); }
   std::vector<geometry::VtuField> cell_fields(const double* x) const override {
     CellFields c;
     const springmass::Membrane& mb = sim_.membrane();
@@ -130,6 +133,9 @@ class FemAdapter final : public SolverAdapter {
   double time() const override { return solver_.time(); }
   long steps_taken() const override { return solver_.steps_taken(); }
   const double* positions() override { return solver_.positions().data(); }
+  bool supports_resume() const override { return true; }
+  void save_state(archive::Writer& w) const override { solver_.save_state(w); }
+  void load_state(archive::Reader& r) override { solver_.load_state(r); }
   std::vector<geometry::VtuField> cell_fields(const double* x) const override {
     CellFields c;
     for (int e = 0; e < fe_.num_cells(); ++e) {

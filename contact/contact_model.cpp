@@ -623,4 +623,62 @@ void ContactModel::add_forces(const double* x, const double* v, double* f) {
   stats_.narrow_phase_seconds = seconds_since(t1);
 }
 
+// The one member list of save_state and load_state (archive/binary.hpp).
+template <class A>
+void ContactModel::state(A& a) {
+  a.section("contact");
+  a.key("point_triangle_candidates").io(pt_candidates_).key("edge_edge_candidates").io(ee_candidates_);
+  a.key("point_edge_candidates").io(pe_candidates_).key("point_point_candidates").io(pp_candidates_);
+  a.key("x_rebuild").io(x_rebuild_);
+  a.key("list").io(candidates_valid_).io(skin_).io(calls_since_rebuild_).io(drift_per_call_).io(rebuilds_);
+  a.io(stats_.cell_size).io(stats_.used_hash_fallback);
+  a.section("contact_filter");
+  a.key("scalars").io(filter_separation_).io(scan_).io(scan_first_).io(lower_list_);
+  a.key("changed_scan").io(changed_scan_).key("pt_flag_scan").io(pt_flag_scan_).key("ee_flag_scan").io(ee_flag_scan_);
+  a.key("zone_parent").io(zone_parent_).key("zone_contraction").io(zone_contraction_).key("frozen").io(frozen_);
+  a.key("pt_lower").io(pt_lower_).key("ee_lower").io(ee_lower_);
+  a.key("x_last_filter").io(x_last_filter_).key("moved").io(moved_);
+}
+
+void ContactModel::save_state(archive::Writer& w) const { const_cast<ContactModel*>(this)->state(w); }
+
+// Loaded, every index and size is checked against this mesh: the next call indexes with them.
+void ContactModel::load_state(archive::Reader& r) {
+  state(r);
+  const int n = num_nodes_, nt = static_cast<int>(triangles_.size()), ne = static_cast<int>(edges_.size());
+  auto node_ok = [n](int i) { return i >= 0 && i < n; };
+  for (const PtCandidate& c : pt_candidates_)
+    if (!node_ok(c.node) || c.triangle < 0 || c.triangle >= nt || !node_ok(c.tri[0]) || !node_ok(c.tri[1]) || !node_ok(c.tri[2]))
+      r.fail("a point-triangle candidate outside the mesh");
+  for (const EeCandidate& c : ee_candidates_)
+    if (c.first < 0 || c.second >= ne || c.first >= c.second || !node_ok(c.p[0]) || !node_ok(c.p[1]) || !node_ok(c.q[0]) || !node_ok(c.q[1]))
+      r.fail("an edge-edge candidate outside the mesh");
+  for (const PeCandidate& c : pe_candidates_)
+    if (!node_ok(c.node) || c.edge < 0 || c.edge >= ne || !node_ok(c.p[0]) || !node_ok(c.p[1]))
+      r.fail("a point-edge candidate outside the mesh");
+  for (const PpCandidate& c : pp_candidates_)
+    if (!node_ok(c.node) || !node_ok(c.vertex)) r.fail("a point-point candidate outside the mesh");
+  // Sized as the filter sizes them (per node; per stored candidate while the bounds belong to
+  // this list), or empty before its first call.
+  auto sized = [&r](std::size_t got, std::size_t want, const char* what) {
+    if (got != 0 && got != want) r.fail(std::string(what) + ": " + std::to_string(got) + " entries where " + std::to_string(want) + " are needed");
+  };
+  const std::size_t nn = static_cast<std::size_t>(n), npt = pt_candidates_.size(), nee = ee_candidates_.size();
+  sized(x_rebuild_.size(), 3 * nn, "x_rebuild");
+  sized(x_last_filter_.size(), 3 * nn, "x_last_filter");
+  sized(changed_scan_.size(), nn, "changed_scan");
+  sized(zone_parent_.size(), nn, "zone_parent");
+  sized(zone_contraction_.size(), nn, "zone_contraction");
+  sized(frozen_.size(), nn, "frozen");
+  sized(moved_.size(), nn, "moved");
+  if (lower_list_ == rebuilds_) {
+    sized(pt_flag_scan_.size(), npt, "pt_flag_scan");
+    sized(pt_lower_.size(), npt, "pt_lower");
+    sized(ee_flag_scan_.size(), nee, "ee_flag_scan");
+    sized(ee_lower_.size(), nee, "ee_lower");
+  }
+  for (int p : zone_parent_)
+    if (p < -1 || p >= n) r.fail("a zone parent outside the mesh");
+}
+
 }  // namespace contact

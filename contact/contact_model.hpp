@@ -22,6 +22,7 @@
 // (Euclidean) since the last rebuild, with identical results (contact/README.md §5). It
 // allocates nothing once its buffers have grown to the size the configuration needs.
 
+#include "archive/binary.hpp"
 #include "contact/kernels.hpp"
 #include "contact/params.hpp"
 #include "contact/spatial_hash.hpp"
@@ -148,7 +149,17 @@ class ContactModel {
   const std::vector<std::array<int, 2>>& edges() const { return edges_; }  // unique, i < j
   int num_nodes() const { return num_nodes_; }
 
+  // Checkpoint (apps/checkpoint.hpp), between two steps: everything one call leaves for the
+  // next — the stored candidate lists in their order (the order of the force sums), the
+  // positions and skin of their rebuild and the adaptive skin's drift, the filter's carried
+  // distance bounds and scan stamps, its zones and stopped nodes — so that a resumed run makes
+  // the same rebuilds and the same sums. The per-call scratch (grids, boxes, normals) is not.
+  void save_state(archive::Writer& w) const;
+  void load_state(archive::Reader& r);
+
  private:
+  template <class A>
+  void state(A& a);
   struct PtCandidate {
     int node, triangle;
     int tri[3];  // the triangle's nodes (saves an indirection in the narrow phase)

@@ -43,6 +43,57 @@ void Integrator::reset(double t, const double* y) {
   t_ = t;
   std::copy(y, y + model_.size(), y_.begin());
   restart();
+  g_end_.resize(model_.num_events());
+  model_.events(t_, y_.data(), g_end_.data());
+}
+
+void Integrator::restart_here() {
+  if (!g_end_.empty()) {
+    std::vector<double>& g = g_now_;
+    g.resize(g_end_.size());
+    model_.events(t_, y_.data(), g.data());
+    for (int e = 0; e < static_cast<int>(g.size()); ++e)
+      if (g_end_[e] < 0 && g[e] >= 0) {
+        events_.push_back({e, model_.event_name(e), t_});
+        model_.disarm_event(e);
+      }
+  }
+  restart();
+}
+
+// The one member list of save_state and load_state (archive/binary.hpp); the events' names come
+// from the model.
+template <class A>
+void Integrator::state(A& a) {
+  a.section("gas_integrator");
+  std::string name = settings_.name;
+  a.key("name").io(name);
+  if (name != settings_.name) a.fail("written by the integrator " + name.substr(0, 40) + ", not " + settings_.name);
+  a.key("t").io(t_).key("y").io(y_, model_.size());
+  std::uint64_t n = events_.size();
+  a.key("events").io(n);
+  if (n > static_cast<std::uint64_t>(model_.num_events())) a.fail(std::to_string(n) + " events recorded");
+  events_.resize(n);
+  for (EventRecord& e : events_) {
+    a.io(e.event).io(e.time);
+    if (e.event < 0 || e.event >= model_.num_events()) a.fail("event index " + std::to_string(e.event));
+    e.name = model_.event_name(e.event);
+  }
+  a.key("g_end").io(g_end_, model_.num_events());
+  a.key("counters").io(steps_).io(rhs0_).io(jac0_);
+}
+
+void Integrator::save_state(archive::Writer& w) const {
+  model_.save_state(w);
+  const_cast<Integrator*>(this)->state(w);
+  save_extra(w);
+}
+
+void Integrator::load_state(archive::Reader& r) {
+  model_.load_state(r);
+  state(r);
+  load_extra(r);
+  restart();
 }
 
 std::string Integrator::state_text() const {
@@ -69,6 +120,7 @@ void Integrator::advance_to(double t_target) {
       throw IntegrationFailure(settings_.name, t_, "more than " + std::to_string(settings_.max_steps) +
                                                        " steps (too much work); state " + state_text());
   }
+  model_.events(t_, y_.data(), g_end_.data());
 }
 
 namespace {
@@ -114,6 +166,8 @@ class GslIntegrator : public Integrator {
   }
 
  protected:
+  void save_extra(archive::Writer& w) const override { w.put(driver_->h); }
+  void load_extra(archive::Reader& r) override { r.key("gsl_step").get(driver_->h); }
   void restart() override {
     gsl_odeiv2_driver_reset(driver_);
     if (settings_.fixed_step > 0) driver_->h = settings_.fixed_step;

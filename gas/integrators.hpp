@@ -55,6 +55,17 @@ class Integrator {
   void reset(double t, const double* y);
   // Advances to exactly t_target, locating and recording events on the way.
   void advance_to(double t_target);
+  // Re-initialises at the current (t, y): the right-hand side changed here (a coupled
+  // structure's new V and dV/dt), so no history of the old one is carried on. An armed event
+  // whose g the change took from < 0 (at the end of the last advance) to >= 0 fires here, at t:
+  // no step after the jump sees it cross. After it the integrator's state is t, y, the events
+  // and GSL's step size: all that save_state writes, so that a run restarted at every coupling
+  // step resumes bit-identically with every integrator (CVODE and ARKODE have no public way to
+  // restore their history).
+  void restart_here();
+  // Checkpoint (apps/checkpoint.hpp) of the model too; load_state ends with restart_here().
+  void save_state(archive::Writer& w) const;
+  void load_state(archive::Reader& r);
 
   double time() const { return t_; }
   const std::vector<double>& state() const { return y_; }
@@ -68,13 +79,19 @@ class Integrator {
   // Returns the event index or -1; updates t_, y_.
   virtual int step_toward(double t_target) = 0;
   virtual void restart() = 0;  // re-initialise at (t_, y_)
+  virtual void save_extra(archive::Writer&) const {}  // what restart() keeps (GSL: the step size)
+  virtual void load_extra(archive::Reader&) {}
   std::string state_text() const;
+  template <class A>
+  void state(A& a);
 
   GasModel& model_;
   IntegratorSettings settings_;
   double t_ = 0;
   std::vector<double> y_;
   std::vector<EventRecord> events_;
+  std::vector<double> g_end_;  // the events' g at the end of the last reset or advance
+  std::vector<double> g_now_;  // restart_here's scratch (no allocation per coupling step)
   long steps_ = 0;
   long rhs0_ = 0, jac0_ = 0;
 };

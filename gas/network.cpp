@@ -215,6 +215,18 @@ std::vector<double> GasModel::initial_state() const {
   return y;
 }
 
+// The one member list of save_state and load_state (archive/binary.hpp).
+template <class A>
+void GasModel::state(A& a) {
+  a.section("gas_model");
+  a.key("armed").io(armed_, static_cast<long long>(event_kind_.size()));
+  a.key("structure_volume").io(struct_v_, n_).key("structure_volume_rate").io(struct_vdot_, n_);
+  a.key("counters").io(rhs_evaluations).io(jacobian_evaluations);
+}
+
+void GasModel::save_state(archive::Writer& w) const { const_cast<GasModel*>(this)->state(w); }
+void GasModel::load_state(archive::Reader& r) { state(r); }
+
 void GasModel::set_structure_volume(int j, double volume, double volume_rate) {
   struct_v_.at(j) = volume;
   struct_vdot_.at(j) = volume_rate;

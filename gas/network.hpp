@@ -9,6 +9,7 @@
 // Connections are orifices (Eq 15-17), optionally opened by the Velcro/kink law (Eq 18, corrected):
 // A_ij = A clamp((V_i/V_i* - r_i)/(1 - r_i), 0, 1).
 
+#include "archive/binary.hpp"
 #include "gas/gas_properties.hpp"
 
 #include <string>
@@ -118,10 +119,16 @@ class GasModel {
   mutable long rhs_evaluations = 0;
   mutable long jacobian_evaluations = 0;
 
+  // Checkpoint: the armed events, the structure's volumes and the counters.
+  void save_state(archive::Writer& w) const;
+  void load_state(archive::Reader& r);
+
   double mass_scale(int j) const { return m_ref_[j]; }
   double energy_scale(int j) const { return u_ref_[j]; }
 
  private:
+  template <class A>
+  void state(A& a);
   template <class S>
   void rhs_impl(double t, const S* y, S* dydt, const S* time = nullptr, GasState* diag = nullptr) const;
   template <class S>

@@ -60,8 +60,9 @@ void write_field(std::ostream& out, const VtuField& f, std::size_t count) {
   out << "        </DataArray>\n";
 }
 
-// Writes text to path via path.tmp + rename.
-void write_atomically(const std::string& path, const std::string& text, const char* who) {
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& text, const char* who) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -75,8 +76,6 @@ void write_atomically(const std::string& path, const std::string& text, const ch
     throw std::runtime_error(std::string(who) + ": cannot rename " + tmp + " to " + path);
   }
 }
-
-}  // namespace
 
 void MembraneCellFields::add(const std::array<double, 9>& strain_global, const std::array<double, 9>& stress_global,
                              const std::array<double, 3>& local_stress, int state) {
@@ -106,7 +105,7 @@ void write_pvtu(const std::string& path, const std::vector<std::string>& pieces,
       << "    </PPoints>\n";
   for (const auto& p : pieces) out << "    <Piece Source=\"" << xml_escape(p) << "\"/>\n";
   out << "  </PUnstructuredGrid>\n</VTKFile>\n";
-  write_atomically(path, out.str(), "write_pvtu");
+  write_file_atomically(path, out.str(), "write_pvtu");
 }
 
 void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
@@ -160,7 +159,7 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& positions,
   for (std::size_t t = 0; t < nt; ++t) out << "          5\n";
   for (std::size_t k = 0; k < lines.size(); ++k) out << "          3\n";
   out << "        </DataArray>\n      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  write_atomically(path, out.str(), "write_vtu");
+  write_file_atomically(path, out.str(), "write_vtu");
 }
 
 void PvdSeries::add(double time, const std::string& relative_file) {
@@ -176,7 +175,7 @@ void PvdSeries::write() const {
     out << "    <DataSet timestep=\"" << fmt(time) << "\" group=\"\" part=\"0\" file=\""
         << xml_escape(file) << "\"/>\n";
   out << "  </Collection>\n</VTKFile>\n";
-  write_atomically(path_, out.str(), "PvdSeries::write");
+  write_file_atomically(path_, out.str(), "PvdSeries::write");
 }
 
 }  // namespace geometry

@@ -53,6 +53,11 @@ struct MembraneCellFields {
   std::vector<VtuField> fields() const { return {strain, stress, principal, wrinkle}; }
 };
 
+// Writes `bytes` to "<path>.tmp" and renames it over path, so that a reader never sees a
+// half-written file (and a run killed while writing leaves the old file); throws
+// std::runtime_error naming `who` and the path.
+void write_file_atomically(const std::string& path, const std::string& bytes, const char* who);
+
 // A .pvd time series: each entry a (time, file relative to the .pvd) pair; write() rewrites the
 // whole collection so that a run stopped at any moment leaves a readable series.
 class PvdSeries {
@@ -61,6 +66,9 @@ class PvdSeries {
   void add(double time, const std::string& relative_file);  // time [s] (or load parameter)
   // Writes "<path>.tmp" then renames it over the .pvd; throws std::runtime_error naming the path.
   void write() const;
+  // The entries so far (a checkpoint keeps them; a resumed run continues the same series).
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  void set_entries(std::vector<std::pair<double, std::string>> entries) { entries_ = std::move(entries); }
 
  private:
   std::string path_;

@@ -150,6 +150,26 @@ void CentralDifference::apply_filter(StepSums& s, bool use_extra) {
   }
 }
 
+// The one member list of save_state and load_state (archive/binary.hpp).
+template <class A>
+void CentralDifference::state(A& a) {
+  a.section("central_difference");
+  const long long ndof = static_cast<long long>(x_.size());
+  a.key("mass").io(mass_, ndof / 3).key("inv_mass").io(inv_mass_, ndof).key("x").io(x_, ndof);
+  a.key("v_old").io(v_old_, ndof).key("v_new").io(v_new_, ndof);
+  a.key("f_int").io(f_int_, ndof).key("f_ext").io(f_ext_, ndof).key("f_extra").io(f_extra_, ndof);
+  a.key("f_body").io(f_body_);
+  a.key("scalars").io(elastic_energy_).io(time_).io(step_).io(started_).io(restart_).io(non_finite_);
+  a.key("energy").io(energy_);
+}
+
+void CentralDifference::save_state(archive::Writer& w) const { const_cast<CentralDifference*>(this)->state(w); }
+
+void CentralDifference::load_state(archive::Reader& r) {
+  state(r);
+  if (!f_body_.empty() && f_body_.size() != x_.size()) r.fail(std::to_string(f_body_.size()) + " body-force entries");
+}
+
 StepView CentralDifference::view() const {
   StepView v;
   v.time = time_;

@@ -13,6 +13,7 @@
 // Start: x_0 = the given (folded) configuration, v_0 = 0, x_{-1} = x_0 + dt^2/2 F_0/m, i.e.
 // v_{-1/2} = -dt/2 F_0/m.
 
+#include "archive/binary.hpp"
 #include "mechanics/parallel.hpp"
 
 #include <cstddef>
@@ -201,7 +202,18 @@ class CentralDifference {
   // |F_int + F_ext + F_extra| / |F_ext| over the free dofs at x_n of the last step.
   double relative_residual() const;
 
+  // Checkpoint (apps/checkpoint.hpp), between two steps: x_n, both half-step velocities (the
+  // next step reads v_{n-1/2}; kinetic damping reads the one before), the masses and held dofs
+  // (stages hold more), the dead load, the forces of the last step (relative_residual), the
+  // time and step as accumulated (t += dt, not n dt), the flags and the whole energy book with
+  // its carried trapezoid halves. The filter and the elastic forces are functions set up again
+  // by the run.
+  void save_state(archive::Writer& w) const;
+  void load_state(archive::Reader& r);
+
  private:
+  template <class A>
+  void state(A& a);
   void apply_filter(StepSums& s, bool use_extra);
   std::vector<double> mass_;      // #nodes
   std::vector<double> inv_mass_;  // #nodes*3, 0 on fixed dofs

@@ -81,6 +81,12 @@ class HingeDrive {
   const hinge::HingeLaw& law() const { return law_; }
   double last_angle() const { return last_angle_; }    // theta of the last apply [rad]
   double last_moment() const { return last_moment_; }  // M of the last apply [N m]
+  // Checkpoint: the axis carries its sign from step to step; the moment is written to history.csv.
+  template <class A>
+  void state(A& a) {
+    a.section("hinge");
+    a.io_doubles(axis_.data(), 3).io(last_angle_).io(last_moment_);
+  }
 
  private:
   geometry::Vec3 link_direction(const std::vector<int>& near, const std::vector<int>& far,

@@ -29,6 +29,12 @@ class KineticDamping {
   }
 
   long restarts() const { return restarts_; }
+  // Checkpoint: the falling count and the last energy decide the next restart.
+  template <class A>
+  void state(A& a) {
+    a.section("kinetic_damping");
+    a.io(falling_).io(ke_prev_).io(restarts_);
+  }
 
  private:
   int falling_steps_;

@@ -20,6 +20,12 @@ class SteadyRule {
     checks_ = max_speed * 2.0 / alpha_ < tolerance_ * max_displacement ? checks_ + 1 : 0;
     return checks_ >= needed_;
   }
+  // Checkpoint: the checks in a row so far.
+  template <class A>
+  void state(A& a) {
+    a.section("steady_rule");
+    a.io(checks_);
+  }
 
  private:
   double tolerance_, alpha_;

@@ -86,6 +86,9 @@ class Simulation {
   double relative_residual() const { return cd_.relative_residual(); }
   // True once a non-finite value has appeared in any dof (the run has diverged).
   bool non_finite() const { return cd_.non_finite(); }
+  // Checkpoint: the integrator is the whole state (the pressures are set again every step).
+  void save_state(archive::Writer& w) const { cd_.save_state(w); }
+  void load_state(archive::Reader& r) { cd_.load_state(r); }
 
  private:
   void compute_forces();

@@ -47,6 +47,12 @@ add_test(NAME cli_repeatable
   COMMAND ${INFLATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_repeatable.py $<TARGET_FILE:inflate>
           ${PROJECT_SOURCE_DIR}/scenes/one_fold_tube.json ${CMAKE_CURRENT_BINARY_DIR}/cli_repeatable_work)
 set_tests_properties(cli_repeatable PROPERTIES LABELS unit)
+# Checkpoint and resume (issue #16 item 5): stopped (at chosen steps, by SIGTERM, SIGINT, SIGKILL)
+# and resumed runs give every output byte of the uninterrupted run; bad checkpoints are refused.
+add_test(NAME cli_resume
+  COMMAND ${INFLATE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_resume.py $<TARGET_FILE:inflate>
+          ${PROJECT_SOURCE_DIR}/scenes/one_fold_tube.json ${CMAKE_CURRENT_BINARY_DIR}/cli_resume_work)
+set_tests_properties(cli_resume PROPERTIES LABELS unit)
 # Issue #17: every output byte the same on 1 and 2 threads (spring-mass and FE), and the solvers'
 # Hilbert numbering against the mesh's own within round-off (outputs in the user's numbering).
 add_test(NAME cli_threads_numbering

@@ -11,7 +11,7 @@ import shutil
 import subprocess
 import sys
 
-from machine_time import is_machine_key, without_machine_lines
+from machine_time import is_machine_key, same_outputs
 
 inflate, base_scene, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
@@ -27,33 +27,14 @@ for d in dirs:
     subprocess.run([inflate, "run", scene_path, "-o", d, "--quiet"], check=True)
 
 
-def files(d):
-    out = []
-    for root, _, names in os.walk(d):
-        out += [os.path.relpath(os.path.join(root, n), d) for n in names]
-    return sorted(out)
-
-
-a, b = files(dirs[0]), files(dirs[1])
-assert a == b, (a, b)
+a = same_outputs(dirs[0], dirs[1], "two runs of the same scene")
 assert "series.pvd" in a and "states.dxf" in a and len([f for f in a if f.startswith("states/")]) >= 4, a
 # the scene exercises what it should: contact pairs and gas pressures
 rows = list(csv.DictReader(open(os.path.join(dirs[0], "history.csv"))))
 assert max(int(r["contact_pairs"]) for r in rows) > 0, "no contact in the run"
 assert float(rows[-1]["p_gauge_c0"]) > 0, "no gas pressure in the run"
 
-for name in a:
-    x = open(os.path.join(dirs[0], name), "rb").read()
-    y = open(os.path.join(dirs[1], name), "rb").read()
-    if name == "summary.json":
-        sx, sy = json.loads(x), json.loads(y)
-        assert "wall_time_s" in sx, sorted(sx)
-        for k in [k for k in sx if is_machine_key(k)]:
-            sx.pop(k), sy.pop(k)
-        assert json.dumps(sx, sort_keys=True) == json.dumps(sy, sort_keys=True), \
-            [k for k in sx if sx.get(k) != sy.get(k)]
-        # and byte for byte apart from the lines of the machine's measurements
-        assert without_machine_lines(x) == without_machine_lines(y), name
-    else:
-        assert x == y, f"{name} differs between two runs of the same scene"
+# the machine's measurements are there (and were left out above): the comparison saw the summary
+sx = json.load(open(os.path.join(dirs[0], "summary.json")))
+assert "wall_time_s" in sx and any(is_machine_key(k) for k in sx), sorted(sx)
 print(f"repeatable: {len(a)} files identical in two runs ({len(rows)} history rows)")

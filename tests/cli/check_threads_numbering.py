@@ -26,7 +26,7 @@ import sys
 
 import meshio
 
-from machine_time import is_machine_key, without_machine_lines
+from machine_time import is_machine_key, output_files, same_outputs
 
 inflate, base_scene, work = sys.argv[1:4]
 inflate = os.path.abspath(inflate)
@@ -49,22 +49,11 @@ def run(name, path, threads, *extra, env=None):
 
 
 def files(d):
-    out = []
-    for root, _, names in os.walk(d):
-        out += [os.path.relpath(os.path.join(root, n), d) for n in names]
-    return sorted(n for n in out if n != "scene.json")  # scene.json names its own file
+    return output_files(d, skip=("scene.json",))  # scene.json names its own file
 
 
 def same_bytes(da, db, what="1 and 2 threads"):
-    a, b = files(da), files(db)
-    assert a == b, (a, b)
-    for name in a:
-        x = open(os.path.join(da, name), "rb").read()
-        y = open(os.path.join(db, name), "rb").read()
-        if name == "summary.json":  # without the wall times (machine_time.py)
-            x, y = without_machine_lines(x), without_machine_lines(y)
-        assert x == y, f"{name} differs between {what} ({da}, {db})"
-    return a
+    return same_outputs(da, db, what, skip=("scene.json",))
 
 
 def threads_identical(label, path, *extra):

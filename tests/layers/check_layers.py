@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Fails when a source folder includes a project folder it must not depend on (README "Layout").
 
-The layers: errors/ (the parameter-error type) and process/ (child processes by argv) may be
-included by every folder; geometry and gas
+The layers: errors/ (the parameter-error type), process/ (child processes by argv) and archive/
+(the checkpoint byte stream) may be included by every folder; geometry and gas
 depend on nothing else of the project; mechanics (what both solvers share)
 and contact on geometry; springmass and fem_reference on mechanics and geometry, never on each
 other; apps on everything below it; verification on apps. Usage: check_layers.py SOURCE_DIR
@@ -20,14 +20,15 @@ ALLOWED = {
     "fem_reference": {"fem_reference", "mechanics", "geometry"},
     "errors": set(),
     "process": set(),
+    "archive": set(),
     "apps": {"apps", "springmass", "fem_reference", "mechanics", "contact", "gas", "geometry", "verification"},
 }
 # The programs (inflate, inflate_fem_mpi) run verification cases or annotate runs with exact
 # solutions; nothing else in apps may see verification/.
 APPS_MAY_SEE_VERIFICATION = {"apps/main.cpp", "apps/fem_mpi_main.cpp"}
 for allowed in ALLOWED.values():
-    allowed.update({"errors", "process"})
-PROJECT_FOLDERS = set(ALLOWED) | {"verification", "tests", "bench", "errors", "process"}
+    allowed.update({"errors", "process", "archive"})
+PROJECT_FOLDERS = set(ALLOWED) | {"verification", "tests", "bench", "errors", "process", "archive"}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"/]+)/')
 
 
