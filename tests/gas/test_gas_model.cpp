@@ -7,7 +7,10 @@
 
 #include <boost/test/unit_test.hpp>
 
+#include "archive/binary.hpp"
+
 #include <cmath>
+#include <cstring>
 
 using namespace gas;
 
@@ -191,3 +194,67 @@ BOOST_AUTO_TEST_CASE(bad_input_names_the_key) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+// A coupled run's contract with the integrators (apps/gas_coupling.cpp, README "Checkpoint and
+// resume"): restarted at each step where the structure's volume jumps, (1) an event whose g the
+// jump takes through zero fires at that step, and (2) an integrator saved between two steps and
+// loaded into a fresh one continues to the same bits as one never saved, for CVODE, ARKODE and
+// GSL (one-step and multistep).
+BOOST_AUTO_TEST_CASE(restart_here_fires_crossed_events_and_resumes_bit_identically) {
+  NetworkSpec n;
+  n.gas = nitrogen();
+  n.ambient_pressure = 101325;
+  n.ambient_temperature = 300;
+  for (const char* name : {"c0", "c1"}) {
+    CompartmentSpec c;
+    c.name = name;
+    c.mode = VolumeMode::structure;
+    c.volume = 4e-5;
+    c.deployed_volume = 1e-4;
+    c.initial_pressure = 101325;
+    c.initial_temperature = 300;
+    n.compartments.push_back(c);
+  }
+  ConnectionSpec k;
+  k.a = 0, k.b = 1, k.area = 2e-6, k.discharge = 0.8, k.velcro = true, k.ratio = 0.5;
+  n.connections.push_back(k);
+  n.supply.kind = SupplySpec::Kind::reservoir;
+  n.supply.into = 0, n.supply.pressure = 136325, n.supply.temperature = 300, n.supply.area = 1e-7, n.supply.discharge = 0.8;
+  // V of c0 per step: below r V* for three steps, then above (the opening), growing on.
+  const double v0[] = {4e-5, 4.2e-5, 4.4e-5, 5.2e-5, 5.5e-5, 5.9e-5};
+  const double dt = 1e-4;
+  auto step = [&](GasModel& m, Integrator& in, int s) {
+    m.set_structure_volume(0, v0[s], s == 0 ? 0.0 : (v0[s] - v0[s - 1]) / dt);
+    m.set_structure_volume(1, 4e-5, 0.0);
+    in.restart_here();
+    in.advance_to((s + 1) * dt);
+  };
+  for (const char* name : {"cvode_bdf", "cvode_adams", "arkode_erk", "rkf45", "msbdf"}) {
+    BOOST_TEST_CONTEXT(name) {
+      IntegratorSettings st;
+      st.name = name;
+      GasModel ma(n), mb(n);
+      auto a = Integrator::create(ma, st), b = Integrator::create(mb, st);
+      a->reset(0.0, ma.initial_state().data());
+      b->reset(0.0, mb.initial_state().data());
+      for (int s = 0; s < 3; ++s) step(ma, *a, s);
+      BOOST_TEST(a->events().empty());
+      archive::Writer w;
+      a->save_state(w);
+      archive::Reader r(w.bytes().data(), w.bytes().size());
+      b->load_state(r);
+      BOOST_TEST(r.at_end());
+      for (int s = 3; s < 6; ++s) {
+        step(ma, *a, s);
+        step(mb, *b, s);
+      }
+      BOOST_TEST_REQUIRE(a->events().size() == 1u);
+      BOOST_TEST(a->events()[0].time == 3 * dt);  // the step at which V jumped past r V*
+      BOOST_TEST_REQUIRE(b->events().size() == 1u);
+      BOOST_TEST(b->events()[0].time == a->events()[0].time);
+      BOOST_TEST(std::memcmp(a->state().data(), b->state().data(), a->state().size() * sizeof(double)) == 0);
+      BOOST_TEST(a->counters().rhs == b->counters().rhs);
+      BOOST_TEST(a->time() == b->time());
+    }
+  }
+}
