@@ -436,7 +436,10 @@ class RunLoop {
     pvd_ = std::make_unique<geometry::PvdSeries>((dir / "series.pvd").string());
     pvd_->set_entries(std::move(out.pvd));
     if (sc_.output.vtu) pvd_->write();
-    hist_.open(history, std::ios::app);
+    // Opened at its end, not in append mode: tellp (the next checkpoint's history_bytes) is then
+    // the file's length even before the first row, where an append stream may say 0.
+    hist_.open(history, std::ios::in | std::ios::out);
+    hist_.seekp(0, std::ios::end);
     hist_ << std::setprecision(10);
     announce();
     if (!options_.quiet)

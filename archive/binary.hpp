@@ -52,7 +52,7 @@ class Writer {
   void put_vector(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>, "raw bytes only for trivially copyable types");
     put<std::uint64_t>(v.size());
-    bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));  // data() may be null
   }
   void put_string(const std::string& s) {
     put<std::uint64_t>(s.size());
@@ -128,7 +128,7 @@ class Reader {
       throw Error(where(), std::to_string(n) + " entries of " + std::to_string(sizeof(T)) + " bytes, only " +
                                std::to_string(end_ - p_) + " bytes left (truncated or corrupt)");
     v.resize(n);
-    std::memcpy(static_cast<void*>(v.data()), p_, n * sizeof(T));
+    if (n > 0) std::memcpy(static_cast<void*>(v.data()), p_, n * sizeof(T));  // never memcpy to a null data()
     p_ += n * sizeof(T);
   }
   void get_string(std::string& s) {

@@ -6,7 +6,8 @@ ratio lowered so that the opening event fires early (step ~60). Every comparison
 machine_time.same_outputs: every output file byte for byte, summary.json without its wall times.
   (a) a short run (~450 steps) uninterrupted, and stopped after steps 0, 40 (before the opening),
       137, 300 and the last but one (--stop-after-step: a checkpoint, exit 3) then resumed; a run
-      stopped twice (resumed with another stop); the same for the FE solver;
+      stopped three times (once right after resuming); the same for the FE solver; a staged run
+      (cables, stage forces, held dofs, kinetic damping, an until_steady stage) stopped in each stage;
   (b) a longer run with a checkpoint every 0.05 s of wall time, uninterrupted (checkpoints at
       steps the clock picks change nothing), and stopped by SIGTERM, by SIGINT and killed by
       SIGKILL after a periodic checkpoint: each exits as documented (3: interrupted, summary.json
@@ -80,17 +81,36 @@ for k in (0, 40, 137, 300, last):
         shutil.copytree(d, folder("short_stop_137_kept"))  # for (c)
     run("--resume", d)
     same_outputs(whole, d, f"a run and the run stopped after step {k} and resumed")
-twice = folder("short_twice")
+twice = folder("short_twice")  # the second stop right after the first resumed step: no row between
 run(short, "-o", twice, "--stop-after-step", "100", expect=3)
+run("--resume", twice, "--stop-after-step", "101", expect=3)
+interrupted(twice, "stopped after step 101")
 run("--resume", twice, "--stop-after-step", "250", expect=3)
-interrupted(twice, "stopped after step 250")
 run("--resume", twice)
-same_outputs(whole, twice, "a run and the run stopped twice")
+same_outputs(whole, twice, "a run and the run stopped three times")
 fem_whole, fem_stop = folder("fem_whole"), folder("fem_stop")
 run(short, "-o", fem_whole, "--solver", "fem")
 run(short, "-o", fem_stop, "--solver", "fem", "--stop-after-step", "200", expect=3)
 run("--resume", fem_stop)  # the solver comes from the checkpoint
 same_outputs(fem_whole, fem_stop, "an FE run and the FE run stopped and resumed")
+
+# a staged run (cables, held dofs, ramped stage forces, kinetic damping, an until_steady stage),
+# stopped in each stage
+staged = json.load(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenes", "staged_cables.json")))
+staged["stages"].append({"name": "settle", "until_steady": {"max_time": 0.01, "window": 0.002, "groups": ["patch"],
+                                                             "tolerance": 1e-4}})
+staged_path = os.path.join(work, "staged.json")
+json.dump(staged, open(staged_path, "w"), indent=1)
+staged_whole = folder("staged_whole")
+run(staged_path, "-o", staged_whole)
+ss = summary(staged_whole)
+assert ss["stages_completed"] == 4 and ss["kinetic_damping_restarts"] > 0, ss
+for st in ss["stages"]:
+    k = st["steps"] // 2 + round(st["start_time"] / ss["dt"])  # the middle of the stage
+    d = folder(f"staged_stop_{k}")
+    run(staged_path, "-o", d, "--stop-after-step", str(k), expect=3)
+    run("--resume", d)
+    same_outputs(staged_whole, d, f"a staged run and the staged run stopped after step {k} (stage {st['name']})")
 
 # ---- (b) signals, and checkpoints at the clock's steps
 long_scene = write_scene("long.json", 0.03, interval=0.01, checkpoint_interval_s=0.05)
@@ -184,4 +204,4 @@ shutil.copytree(kept, d)
 h = os.path.join(d, "history.csv")
 open(h, "r+b").truncate(os.path.getsize(h) // 2)
 refused(["--resume", d], f"{d}/history.csv: shorter", d)
-print("resume: bit-identical after stops at 5 steps, a double stop, FE, SIGTERM, SIGINT, SIGKILL; 11 refusals")
+print("resume: bit-identical after stops at 5 steps, a triple stop, FE, 4 stages, SIGTERM, SIGINT, SIGKILL; 11 refusals")

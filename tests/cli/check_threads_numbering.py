@@ -206,25 +206,9 @@ numberings_agree("tube", run("tube_hilbert", hilbert_short, 1), run("tube_input"
 # 2. A staged clamped disc with cables: a tie from the centre to an anchor below, and a cable
 #    between two membrane nodes, one named by its user index (K), the other the node nearest a
 #    point; a push on a selection, then that selection held; kinetic damping on it.
-K = 40
-cabled = {
-    "name": "staged_cables",
-    "mesh": {"shape": "disc", "radius": 0.1, "edge_length": 0.02},
-    "material": {"youngs_modulus": 1.08e8, "poisson_ratio": 0.3, "density": 910, "thickness": 1.04e-4},
-    "pressure": {"gauge": 1000.0, "ramp_time": 0.01},
-    "boundary": {"fixed": [{"group": "rim", "components": "xyz"}]},
-    "selections": [{"name": "patch", "box": {"min": [0.02, -0.1, -1], "max": [0.1, 0.1, 1]}}],
-    "cables": [{"name": "tie", "from": {"group": "centre"}, "to": {"anchor": [0, 0, -0.1]}, "segments": 4,
-                "diameter": 1e-3, "youngs_modulus": 1e8, "density": 1440},
-               {"name": "chord", "from": {"node": K}, "to": {"near": [-0.05, 0.03, 0]}, "segments": 3,
-                "prestrain": 0.02, "diameter": 1e-3, "youngs_modulus": 1e8, "density": 1440}],
-    "damping": {"alpha": 300, "kinetic": {"groups": ["patch"], "falling_steps": 3}},
-    "stages": [{"name": "inflate", "duration": 0.015},
-               {"name": "push", "nodal_forces": [{"groups": ["patch"], "force": [0, 0, -0.02]}], "ramp_time": 0.005,
-                "duration": 0.01},
-               {"name": "hold", "fix": [{"group": "patch", "components": "z"}], "nodal_forces": [], "duration": 0.005}],
-    "output": {"interval": 0.005, "dxf": True},
-}
+K = 40  # the chord's "from" node in tests/cli/scenes/staged_cables.json (shared with check_resume.py)
+cabled = json.load(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "scenes", "staged_cables.json")))
+assert cabled["cables"][1]["from"] == {"node": K}
 out = threads_identical("cables", write_scene("cables.json", cabled))
 c1, names = out["springmass"]
 summary = json.load(open(os.path.join(c1, "summary.json")))
