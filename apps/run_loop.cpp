@@ -777,7 +777,7 @@ class RunLoop {
     s["steps"] = solver_.steps_taken();
     s["time_reached"] = last_observed_time_;  // time of the last observed state
     s["wall_time_s"] = wall;
-    if (options_.checkpoints) s["checkpoint_wall_time_s"] = checkpoint_seconds_;  // this part's writes
+    s["checkpoint_wall_time_s"] = checkpoint_seconds_;  // this part's writes (every solver: the same keys)
     s["states_written"] = states_;
     s["kinetic_energy"] = eb.kinetic;
     s["strain_energy"] = eb.strain;
