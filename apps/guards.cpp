@@ -127,7 +127,7 @@ void check_contact_candidates(const ContactEstimate& e, double thickness, double
                    "contact.thickness " + g3(thickness) + " m + contact.skin " + g3(skin) + " m makes ~" + g3(e.pairs_per_node) +
                        " candidate triangles per node, ~" + g3(e.pairs) + " candidate pairs, ~" + gigabytes(e.memory) +
                        " of memory: more than this machine's " + gigabytes(memory) +
-                       "; use a smaller value (the skin's default is max(0.5 thickness, mean edge length / 4)), or pass "
+                       "; use a smaller value (the skin's default is max(0.5 thickness, mean edge length / 2)), or pass "
                        "--allow-large to try anyway");
 }
 

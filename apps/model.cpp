@@ -479,13 +479,15 @@ contact::ContactParams contact_parameters(const Model& model, const std::vector<
   // 4x (zeta 0.5) and 2x (zeta 1) of 0.25 m_min/dt^2 with the energy-continuous potential; the
   // usable bound keeps a factor 4 below that.
   const double k_stable = contact::stable_stiffness(masses, dt) * (cp.damping_ratio <= 0.5 ? 1.0 : 0.5);
-  // Verlet skin: the scene's, or max(0.5 h*, l_mean / 4). The list is rebuilt when any node has
+  // Verlet skin: the scene's, or max(0.5 h*, l_mean / 2). The list is rebuilt when any node has
   // moved skin/2, and in a deployment the fastest node (the tip, metres per second) sets that
   // pace: 0.5 h* rebuilt every few steps on the Z-folded tube (82 % of the run time in the broad
-  // phase); l_mean / 4 (1.5 mm there) ran 3.9x faster with ~6 candidates per node.
+  // phase); l_mean / 4 (1.5 mm there) ran 3.9x faster with ~6 candidates per node, and with the
+  // tree broad phase l_mean / 2 halved the rebuilds again (2236 -> 1047, contact 10.8 -> 9.9 s,
+  // papers/benchmarks.md "Issue #14 (fourth part)").
   // Not given: that is the largest skin, and the list chooses its own below it at every rebuild
   // (ContactParams::adaptive_skin): on the stowed reflector lens (edges 0.3 m, h* 0.25 mm, layers
-  // 1 mm apart) l_mean / 4 = 75 mm stored ~90 terms per triangle.
+  // 1 mm apart) a fixed l_mean / 4 = 75 mm stored ~90 terms per triangle.
   if (cp.skin < 0) {
     cp.skin = std::max(0.5 * cp.thickness, 0.5 * geometry::mean_edge_length(model.mesh));
     cp.adaptive_skin = true;

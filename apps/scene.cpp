@@ -329,7 +329,7 @@ contact::ContactParams parse_contact_section(Section& m) {
   // through another by construction); 0 turns it off (the penalty alone).
   c.separation = m.number("separation", kSceneSeparation);
   // Verlet skin: exact (candidates rebuilt when a node has moved skin/2); default (-1) set by
-  // the model from the mesh: max(0.5 h*, mean edge / 4).
+  // the model from the mesh: max(0.5 h*, mean edge / 2).
   c.skin = m.number("skin", -1.0);
   if (c.skin != -1.0) require_non_negative(m, "skin", c.skin);
   const double skin = c.skin;

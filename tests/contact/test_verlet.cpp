@@ -146,7 +146,7 @@ BOOST_AUTO_TEST_CASE(adaptive_skin_stores_the_near_layers_only) {
   p.thickness = h;
   p.stiffness = 1e3;
   p.damping_ratio = 0;
-  p.skin = 0.25 * l;  // the scene default's largest skin, l_mean / 4
+  p.skin = 0.25 * l;  // the scenes' largest skin until 2026-12-22, l_mean / 4 (now l_mean / 2)
   ContactModel fixed(stack, p);
   p.adaptive_skin = true;
   ContactModel adaptive(stack, p);
