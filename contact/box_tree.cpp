@@ -8,7 +8,7 @@ namespace contact {
 
 namespace {
 // A quotient of 1.5 lets a refitted tree be at most that much looser than a fresh one before
-// it is rebuilt; a rebuild costs ~log2(n / 4) refits (measured on the stowed Z-fold).
+// it is rebuilt; a rebuild costs about log2(n / 4) refits (one nth_element pass per level).
 constexpr double max_growth = 1.5;
 
 Box merged(const Box& a, const Box& b) {

@@ -199,7 +199,7 @@ void ContactModel::compute_boxes(const double* x, double inflation) {
 
 // The candidates in the order of the brute-force loops (point-triangle by triangle, then node;
 // edge-edge by first, then second edge), whatever index found them: the forces are summed in
-// that order, so the results do not depend on the broad phase, its cell size or its tree to the
+// that order, so the results do not depend on the broad phase or its tree's topology to the
 // last bit. Counting sort by the leading index, insertion sort of the few entries that share it.
 namespace {
 template <class C, class Key>
@@ -448,8 +448,13 @@ void ContactModel::exact_filter(const double* x, double r) {
       if (d2 < r2) pp_candidates_.push_back({a, v, vertex_weight_[v]});
     }
   }
-  // the edges of the stored edge-edge terms, and their triangles: the only crease weights (and
-  // normals) the narrow phase reads, so the only ones it computes per call
+  collect_crease_edges();
+}
+
+// The edges of the stored edge-edge terms, and their triangles: the only crease weights (and
+// normals) the narrow phase reads, so the only ones it computes per call. Derived from the
+// stored list (after each rebuild and after a checkpoint's list is loaded).
+void ContactModel::collect_crease_edges() {
   edge_mark_.assign(edges_.size(), 0);
   tri_mark_.assign(triangles_.size(), 0);
   crease_edges_.clear();
@@ -727,7 +732,6 @@ void ContactModel::state(A& a) {
   a.key("point_edge_candidates").io(pe_candidates_).key("point_point_candidates").io(pp_candidates_);
   a.key("x_rebuild").io(x_rebuild_);
   a.key("list").io(candidates_valid_).io(skin_).io(calls_since_rebuild_).io(drift_per_call_).io(rebuilds_);
-  a.key("crease_edges").io(crease_edges_).key("crease_triangles").io(crease_tris_);
   a.section("contact_filter");
   a.key("scalars").io(filter_separation_).io(scan_).io(scan_first_).io(lower_list_);
   a.key("changed_scan").io(changed_scan_).key("pt_flag_scan").io(pt_flag_scan_).key("ee_flag_scan").io(ee_flag_scan_);
@@ -754,10 +758,6 @@ void ContactModel::load_state(archive::Reader& r) {
       r.fail("a point-edge candidate outside the mesh");
   for (const PpCandidate& c : pp_candidates_)
     if (!node_ok(c.node) || !node_ok(c.vertex)) r.fail("a point-point candidate outside the mesh");
-  for (int e : crease_edges_)
-    if (e < 0 || e >= ne) r.fail("a crease edge outside the mesh");
-  for (int t : crease_tris_)
-    if (t < 0 || t >= nt) r.fail("a crease triangle outside the mesh");
   // Sized as the filter sizes them (per node; per stored candidate while the bounds belong to
   // this list), or empty before its first call.
   auto sized = [&r](std::size_t got, std::size_t want, const char* what) {
@@ -779,6 +779,7 @@ void ContactModel::load_state(archive::Reader& r) {
   }
   for (int p : zone_parent_)
     if (p < -1 || p >= n) r.fail("a zone parent outside the mesh");
+  collect_crease_edges();  // of the loaded list, its indices checked above
 }
 
 }  // namespace contact

@@ -66,7 +66,7 @@ struct ContactStats {
   std::size_t edge_edge_candidates = 0;
   std::size_t point_edge_candidates = 0;
   std::size_t point_point_candidates = 0;
-  double broad_phase_seconds = 0;   // displacement check, boxes, hash build and queries [s]
+  double broad_phase_seconds = 0;   // displacement check, boxes, tree refit and descent [s]
   double narrow_phase_seconds = 0;  // box filter of stored candidates, proximity tests, forces [s]
   // Verlet list (skin > 0; with skin = 0 every call rebuilds and the stored list is the
   // candidate list above).
@@ -210,8 +210,8 @@ class ContactModel {
   std::vector<double> tri_normal_;   // per call: #triangles*3 unit normals
   std::vector<double> tri_inv_area2_;  // per call: 1/|(x_j - x_i) x (x_k - x_i)| [1/m^2]
   std::vector<double> edge_omega_;     // per call: crease weight of the crease edges
-  // of the stored list (exact_filter): the edges of its edge-edge terms and their triangles, the
-  // only ones whose crease weights and normals a call needs
+  // of the stored list (collect_crease_edges, derived from it): the edges of its edge-edge terms
+  // and their triangles, the only ones whose crease weights and normals a call needs
   std::vector<int> crease_edges_, crease_tris_;
   std::vector<char> edge_mark_, tri_mark_;  // scratch of exact_filter
   double crease_cos_lo_ = 1, crease_inv_width_ = 0;
@@ -252,6 +252,7 @@ class ContactModel {
   std::vector<SlotNode> slot_nodes_;
   std::vector<SlotEdge> slot_edges_;
   void gather_slots(const double* x);
+  void collect_crease_edges();
   std::vector<int> loose_nodes_;  // nodes of no triangle (e.g. cable nodes), in the tree after the triangles
   std::vector<PtCandidate> pt_candidates_;
   std::vector<EeCandidate> ee_candidates_;
